@@ -1,0 +1,1 @@
+"""Pure core of hyoka: algorithms and value types, no I/O, no asyncio, no Zenoh."""
