@@ -1,0 +1,1 @@
+"""The robot's low-level control layer: controllers that turn sensor readings into joint commands."""
