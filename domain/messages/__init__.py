@@ -9,7 +9,8 @@ from domain.messages.base import MESSAGE_TYPES, Message, message
 from domain.messages.demo import EchoReply, EchoRequest, Tick
 from domain.messages.errors import ErrorReply
 from domain.messages.geometry import Pose, PoseStamped
-from domain.messages.health import ActorHealth, SupervisorStatus, SupervisedActor
+from domain.messages.health import ActorHealth, StatusRequest, SupervisedActor, SupervisorStatus
+from domain.messages.params import ParamState, ParamUpdate
 from domain.messages.sensors import Imu, JointState, PointCloud, Wrench
 from domain.messages.stamp import Stamp
 from domain.messages.task import Disturbance, Goal, TaskStatus
@@ -25,10 +26,13 @@ __all__ = [
     "Imu",
     "JointState",
     "Message",
+    "ParamState",
+    "ParamUpdate",
     "PointCloud",
     "Pose",
     "PoseStamped",
     "Stamp",
+    "StatusRequest",
     "SupervisedActor",
     "SupervisorStatus",
     "TaskStatus",

@@ -46,3 +46,12 @@ class SupervisorStatus:
     stamp: Stamp
     system: str
     actors: tuple[SupervisedActor, ...]
+
+
+@message("StatusRequest")
+@dataclass(frozen=True)
+class StatusRequest:
+    """Ask a service (e.g. the supervisor) for its current status."""
+
+    stamp: Stamp
+    requester: str = ""

@@ -6,8 +6,10 @@ import math
 from dataclasses import dataclass
 
 from domain.errors import InvalidValue
+from domain.messages.base import message
 
 
+@message("Stamp")
 @dataclass(frozen=True, slots=True)
 class Stamp:
     """When a message's content was true.

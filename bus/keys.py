@@ -1,0 +1,78 @@
+"""The key scheme `hyoka/<robot>/<area>/<topic>`: building and checking keys and key expressions.
+
+Actors name topics relative to their robot ("sensor/joint_state"); `Keys` makes them absolute.
+The full table of keys, their messages and rates is in docs/keys.md.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from bus.errors import KeyExprError
+
+ROOT = "hyoka"
+_CHUNK = re.compile(r"^[A-Za-z0-9_\-.]+$")
+_WILD = {"*", "**"}
+
+# Topics (relative to hyoka/<robot>/) used by the foundation; later areas add theirs in docs/keys.md.
+HEALTH = "health/{actor}"
+ALIVE = "alive/{actor}"
+PARAM = "param/{actor}"
+PARAM_STATE = "param/{actor}/state"
+RPC = "rpc/{service}"
+SUPERVISOR_STATUS = "supervisor/status"
+TASK_GOAL = "task/goal"
+TASK_STATUS = "task/status"
+SIM_DISTURB = "rpc/sim/disturb"
+DEMO_CLOCK = "demo/clock"
+
+
+def check_chunks(text: str, allow_wildcards: bool) -> str:
+    """Return `text` if every '/'-separated chunk is a plain name (or a wildcard when allowed)."""
+    if not text or text.startswith("/") or text.endswith("/"):
+        raise KeyExprError(f"key {text!r} must be non-empty chunks separated by '/'")
+    for chunk in text.split("/"):
+        if chunk in _WILD:
+            if not allow_wildcards:
+                raise KeyExprError(f"key {text!r} may not contain wildcards here")
+        elif not _CHUNK.match(chunk):
+            raise KeyExprError(f"key {text!r}: chunk {chunk!r} must match [A-Za-z0-9_.-]+")
+    return text
+
+
+@dataclass(frozen=True)
+class Keys:
+    """Builds absolute keys for one robot: `Keys("talos").key("sensor/imu")` → "hyoka/talos/sensor/imu"."""
+
+    robot: str
+
+    def __post_init__(self) -> None:
+        check_chunks(self.robot, allow_wildcards=False)
+        if "/" in self.robot:
+            raise KeyExprError(f"robot name {self.robot!r} must be one chunk")
+
+    @property
+    def prefix(self) -> str:
+        """The robot's key prefix, "hyoka/<robot>"."""
+        return f"{ROOT}/{self.robot}"
+
+    def key(self, topic: str) -> str:
+        """Absolute key of a relative topic without wildcards (for publishing and serving)."""
+        return f"{self.prefix}/{check_chunks(topic, allow_wildcards=False)}"
+
+    def expr(self, topic: str) -> str:
+        """Absolute key expression of a relative topic that may contain * and ** (for subscribing).
+
+        A topic that already starts with "hyoka/" is taken as absolute.
+        """
+        if topic.startswith(f"{ROOT}/"):
+            return check_chunks(topic, allow_wildcards=True)
+        return f"{self.prefix}/{check_chunks(topic, allow_wildcards=True)}"
+
+    def relative(self, key: str) -> str:
+        """The topic of an absolute key of this robot ("hyoka/talos/a/b" → "a/b")."""
+        head = f"{self.prefix}/"
+        if not key.startswith(head):
+            raise KeyExprError(f"key {key!r} is not under {self.prefix}")
+        return key[len(head) :]
