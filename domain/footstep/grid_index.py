@@ -1,0 +1,62 @@
+"""The 2-D index h(i, j) of a point cloud (thesis Fig. 4.9): points sorted by xy cell, fetched by row slices."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from domain.footstep.errors import InvalidCloud, InvalidParameter
+
+
+class GridIndex:
+    """Points [m] bucketed into square xy cells of size `cell` [m]; a box query returns its points.
+
+    Columns beyond x, y, z (labels, ...) are carried along with their points.
+    Cells are numbered row-major (i along x, j along y), and points are sorted by cell number, so
+    the cells of one row of a query box form one contiguous slice of the sorted array.
+    """
+
+    def __init__(self, points: np.ndarray, cell: float = 0.05) -> None:
+        if not (math.isfinite(cell) and cell > 0):
+            raise InvalidParameter(f"GridIndex cell must be > 0, got {cell}")
+        pts = np.asarray(points, dtype=float)
+        if pts.ndim != 2 or pts.shape[1] < 3:
+            raise InvalidCloud(f"cloud must have shape (n, 3) (extra columns allowed), got {pts.shape}")
+        finite = np.isfinite(pts[:, :3]).all(axis=1)
+        self.dropped = int(len(pts) - finite.sum())
+        """Number of non-finite points dropped [-]."""
+        pts = pts[finite]
+        if len(pts) == 0:
+            raise InvalidCloud("cloud has no finite point")
+        self.cell = float(cell)
+        self.lo = pts[:, :2].min(axis=0)
+        self.hi = pts[:, :2].max(axis=0)
+        ij = np.floor((pts[:, :2] - self.lo) / cell).astype(np.int64)
+        self.nx, self.ny = int(ij[:, 0].max()) + 1, int(ij[:, 1].max()) + 1
+        lin = ij[:, 0] * self.ny + ij[:, 1]
+        order = np.argsort(lin, kind="stable")
+        self.points = np.ascontiguousarray(pts[order])
+        self.starts = np.searchsorted(lin[order], np.arange(self.nx * self.ny + 1))
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    def box(self, x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
+        """Points [k x 3] of every cell overlapping the box [x0, x1] x [y0, y1] (a coarse superset)."""
+        c = self.cell
+        i0 = max(0, math.floor((x0 - self.lo[0]) / c))
+        i1 = min(self.nx - 1, math.floor((x1 - self.lo[0]) / c))
+        j0 = max(0, math.floor((y0 - self.lo[1]) / c))
+        j1 = min(self.ny - 1, math.floor((y1 - self.lo[1]) / c))
+        if i0 > i1 or j0 > j1:
+            return self.points[:0]
+        st, ny = self.starts, self.ny
+        if i0 == i1:
+            return self.points[st[i0 * ny + j0]: st[i0 * ny + j1 + 1]]
+        parts = [self.points[st[i * ny + j0]: st[i * ny + j1 + 1]] for i in range(i0, i1 + 1)]
+        return np.concatenate(parts)
+
+    def contains_xy(self, x: float, y: float, margin: float = 0.0) -> bool:
+        """Whether (x, y) [m] lies within the cloud's xy bounding box grown by `margin` [m]."""
+        return bool(self.lo[0] - margin <= x <= self.hi[0] + margin and self.lo[1] - margin <= y <= self.hi[1] + margin)
