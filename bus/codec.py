@@ -50,7 +50,7 @@ def _encode_value(value: Any) -> Any:
     if isinstance(value, np.ndarray):
         if value.dtype.str not in ALLOWED_DTYPES:
             raise CodecError(f"cannot encode array of dtype {value.dtype}")
-        array = np.ascontiguousarray(value)
+        array = value if value.flags.c_contiguous else value.copy(order="C")
         return {TYPE_KEY: ARRAY_TAG, "dtype": array.dtype.str, "shape": list(array.shape), "data": array.data}
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         return _encode_message(value)
