@@ -97,8 +97,8 @@ def _cloud(points: np.ndarray) -> np.ndarray:
 def build(points: np.ndarray, spec: GridSpec, max_height: float = TALOS_SHOULDER_HEIGHT_M) -> Heightmap:
     """Heightmap of a cloud [n x 3, m]: max z per cell; points above `max_height` [m] (ceilings) and
     non-finite points are dropped. The cloud is in the frame of the grid, z up from the ground."""
-    if not math.isfinite(max_height):
-        raise InvalidHeightmapValue(f"max_height must be finite, got {max_height}")
+    if math.isnan(max_height):
+        raise InvalidHeightmapValue("max_height must be a number (inf: no crop), got nan")
     pts = _cloud(points)
     pts = pts[pts[:, 2] <= max_height]
     i, j, inside = spec.cells(pts[:, :2])
