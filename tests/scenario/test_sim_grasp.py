@@ -1,0 +1,83 @@
+"""A gripper closes on the water bottle and the bottle rises with the hand (arm moved by joint trajectories)."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from domain.robot import talos
+from sim.world import SimWorld
+
+GRASP_POINT_IN_HAND = np.array([0.0, 0.0, -0.13])
+"""Between the open fingertips, in gripper_left_base_link [m]."""
+_TILT = 0.4
+SIDE_GRASP = np.array(
+    [[np.cos(_TILT), 0, np.sin(_TILT)], [0, 1, 0], [-np.sin(_TILT), 0, np.cos(_TILT)]]
+) @ np.column_stack([[0, 0, 1], [0, 1, 0], [-1, 0, 0]]).astype(float)
+"""Hand axes in the world (columns) for a side grasp: fingers (-z) forward along world +x, tilted
+0.4 rad down, closing along world y."""
+
+
+def arm_ik(
+    world: SimWorld, side: str, target: np.ndarray, rot: np.ndarray, q_start: np.ndarray
+) -> np.ndarray:
+    """Damped least-squares IK of one arm (7 joints) on a scratch copy of the world's kinematics."""
+    m, ix = world.model, world.index
+    d = mujoco.MjData(m)
+    d.qpos[:] = world.data.qpos
+    cols = [ix.joint_index(j) for j in talos.ARM_JOINTS[side]]
+    qa, da = ix.qadr[cols], ix.dadr[cols]
+    d.qpos[qa] = q_start
+    hand = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, talos.HAND_FRAMES[side])
+    jp, jr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    for _ in range(500):
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        rh = d.xmat[hand].reshape(3, 3)
+        p = d.xpos[hand] + rh @ GRASP_POINT_IN_HAND
+        # position, plus alignment of the hand's z (approach) and y (closing) axes with the target
+        e_r = np.cross(rh[:, 2], rot[:, 2]) + 0.3 * np.cross(rh[:, 1], rot[:, 1])
+        e = np.concatenate([target - p, 0.5 * e_r])
+        if np.linalg.norm(e) < 1e-5:
+            break
+        mujoco.mj_jac(m, d, jp, jr, p, hand)
+        jac = np.vstack([jp[:, da], jr[:, da]])
+        dq = jac.T @ np.linalg.solve(jac @ jac.T + 1e-2 * np.eye(6), e)
+        d.qpos[qa] = np.clip(d.qpos[qa] + dq, ix.lower[cols], ix.upper[cols])
+    assert np.linalg.norm(target - p) < 5e-3, (
+        f"IK missed the grasp target by {np.linalg.norm(target - p):.3f} m"
+    )
+    assert rh[:, 2] @ rot[:, 2] > 0.95, "IK could not align the hand"
+    return d.qpos[qa].copy()
+
+
+def test_left_gripper_closes_on_the_bottle_and_lifts_it() -> None:
+    world = SimWorld("table", seed=0, robot_start=(0.1, 0.0, 0.0))
+    arm = talos.ARM_JOINTS["left"]
+    world.run(0.5)
+    bottle0 = np.array(world.truth().objects["plastic_bottle"].position)
+    q_now = world.reference()[[world.index.joint_index(j) for j in arm]]
+    pre = arm_ik(world, "left", bottle0 + [-0.22, 0.0, 0.03], SIDE_GRASP, q_now)
+    at = arm_ik(world, "left", bottle0 + [0.0, 0.0, 0.03], SIDE_GRASP, pre)
+    up = arm_ik(world, "left", bottle0 + [0.0, 0.0, 0.18], SIDE_GRASP, at)
+    end = world.command_trajectory(arm, [2.0, 3.5], [pre, at])
+    world.run(end - world.time + 0.3)
+    grasp_end = world.gripper("left", close=True)
+    world.run(grasp_end - world.time + 0.4)
+    before_lift = np.array(world.truth().objects["plastic_bottle"].position)
+    end = world.command_trajectory(arm, [1.5], [up])
+    world.run(end - world.time + 0.5)
+    truth = world.truth()
+    bottle = np.array(truth.objects["plastic_bottle"].position)
+    hand = np.array(truth.frames["hand:left"].position)
+    assert not truth.fallen
+    assert bottle[2] - before_lift[2] > 0.12, f"bottle rose only {bottle[2] - before_lift[2]:.3f} m"
+    assert abs((hand[2] - bottle[2]) - 0.0) < 0.1
+    # it stays in the hand: still there after another second
+    world.run(1.0)
+    later = np.array(world.truth().objects["plastic_bottle"].position)
+    assert later[2] - before_lift[2] > 0.12
+    # and the hand lets go on the drop disturbance: the bottle falls
+    world.disturb("drop", side="left")
+    world.run(1.0)
+    assert world.truth().objects["plastic_bottle"].position[2] < later[2] - 0.05
