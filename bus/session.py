@@ -179,7 +179,7 @@ class Bus:
         def on_sample(sample: zenoh.Sample) -> None:
             inbox.push(Received(str(sample.key_expr), sample.payload.to_bytes()))
 
-        subscriber = self.session.declare_subscriber(expr, on_sample)
+        subscriber = self.session.declare_subscriber(expr, _direct(on_sample))
         sub = Subscription(inbox, subscriber.undeclare, expr)
         self._closables.append(lambda: _quiet(subscriber.undeclare))
         return sub
@@ -194,7 +194,7 @@ class Bus:
         """
         key = self.keys.key(topic)
         inbox: Inbox[zenoh.Query] = Inbox(self.loop, capacity=256)
-        queryable = self.session.declare_queryable(key, inbox.push)
+        queryable = self.session.declare_queryable(key, _direct(inbox.push))
         self._closables.append(lambda: _quiet(queryable.undeclare))
         self._closables.append(inbox.close)
 
@@ -261,7 +261,7 @@ class Bus:
 
         self.session.get(
             key,
-            zenoh.handlers.Callback(on_reply, on_done),
+            zenoh.handlers.Callback(on_reply, on_done, indirect=False),
             payload=codec.encode(msg),
             timeout=timeout,
             target=zenoh.QueryTarget.BEST_MATCHING,
@@ -309,6 +309,12 @@ class Bus:
         task = asyncio.ensure_future(coro)
         self._tasks.add(task)
         task.add_done_callback(self._tasks.discard)
+
+
+def _direct(callback: Callable[[Any], None]) -> zenoh.handlers.Callback:
+    """Run a callback on Zenoh's own thread (no extra Python hand-off thread): every hyoka callback
+    only pushes into an Inbox, so it never blocks Zenoh."""
+    return zenoh.handlers.Callback(callback, indirect=False)
 
 
 def _reply_error(query: zenoh.Query, code: str, message: str, service: str) -> None:

@@ -22,7 +22,14 @@ from bus.session import Bus, wall_stamp
 from deploy.render import status_table, to_plain
 from deploy.supervisor import STATUS_SERVICE, Supervisor
 from deploy.system import load_system
-from domain.messages import EchoReply, EchoRequest, Goal, StatusRequest, SupervisorStatus, TaskStatus
+from domain.messages import (
+    EchoReply,
+    EchoRequest,
+    Goal,
+    StatusRequest,
+    SupervisorStatus,
+    TaskStatus,
+)
 
 
 async def wait_until_all_alive(bus: Bus, timeout_s: float) -> SupervisorStatus:
