@@ -13,7 +13,16 @@ import pytest
 from bus import codec
 from bus.errors import RequestTimeout, ServiceError, ServiceUnavailable
 from bus.session import Bus, wall_stamp
-from domain.messages import ActorHealth, EchoReply, EchoRequest, Goal, PointCloud, Stamp, TaskStatus, Tick
+from domain.messages import (
+    ActorHealth,
+    EchoReply,
+    EchoRequest,
+    Goal,
+    PointCloud,
+    Stamp,
+    TaskStatus,
+    Tick,
+)
 from tests.integration.conftest import ActorProcesses, wait_alive, wait_for
 
 
