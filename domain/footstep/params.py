@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields, replace
 from enum import StrEnum
+
+import numpy as np
 
 from domain.footstep.errors import InvalidParameter
 from domain.footstep.successors import SuccessorSet
@@ -93,3 +96,22 @@ class PlannerParams:
         object.__setattr__(self, "refine_steps", steps)
         if self.sole_clearance >= self.obstacle_height:
             raise InvalidParameter("PlannerParams.sole_clearance must be below obstacle_height")
+
+    def updated(self, changes: Mapping[str, object]) -> PlannerParams:
+        """A copy with some fields changed from plain values (as they arrive on a parameter key).
+
+        Unknown names raise InvalidParameter; `successors` may be a list of (x, y, theta) offsets
+        [m, m, rad] kept within the current bounds; `mode` may be its string value. The copy is
+        validated like any new PlannerParams.
+        """
+        names = {f.name for f in fields(self)}
+        unknown = sorted(set(changes) - names)
+        if unknown:
+            raise InvalidParameter(f"PlannerParams has no field(s) {unknown}; known: {sorted(names)}")
+        kw = dict(changes)
+        if "successors" in kw and not isinstance(kw["successors"], SuccessorSet):
+            kw["successors"] = SuccessorSet(np.asarray(kw["successors"], dtype=float), self.successors.bounds,
+                                            self.successors.nominal_width)
+        if "refine_steps" in kw:
+            kw["refine_steps"] = tuple(kw["refine_steps"])  # type: ignore[arg-type]
+        return replace(self, **kw)  # type: ignore[arg-type]

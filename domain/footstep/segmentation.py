@@ -67,21 +67,24 @@ def _fit(pts: np.ndarray) -> tuple[Plane, float]:
 
 
 def region_growing(points: np.ndarray, params: RegionGrowingParams | None = None, clock=None) -> Segmentation:
-    """Segment the whole cloud into smooth regions grown from low-curvature seeds; keep the planar ones."""
+    """Segment the whole cloud into smooth regions grown from low-curvature seeds; keep the planar ones.
+
+    Normals and curvature come from Open3D's k-NN covariances, neighbour lists from a scipy kd-tree
+    (both C++); the growing itself is PCL's sequential algorithm, vectorised per grown point.
+    """
     import time
 
     clock = clock or time.perf_counter
     p = params or RegionGrowingParams()
     pts = _finite(points)
     t0 = clock()
-    tree = cKDTree(pts)
-    _, nbr = tree.query(pts, k=min(p.k, len(pts)))
-    nb = pts[nbr]
-    cen = nb - nb.mean(axis=1, keepdims=True)
-    cov = np.einsum("nki,nkj->nij", cen, cen)
-    w, v = np.linalg.eigh(cov)
+    k = min(p.k, len(pts))
+    pc = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(pts))
+    pc.estimate_covariances(o3d.geometry.KDTreeSearchParamKNN(k))
+    w, v = np.linalg.eigh(np.asarray(pc.covariances))
     normals = v[:, :, 0]
     curv = w[:, 0] / np.maximum(w.sum(axis=1), 1e-12)
+    _, nbr = cKDTree(pts).query(pts, k=k)
     t1 = clock()
     labels = np.full(len(pts), -1, dtype=np.int64)
     cos_t = math.cos(p.angle)
@@ -121,8 +124,12 @@ def region_growing(points: np.ndarray, params: RegionGrowingParams | None = None
     return Segmentation(pts, out, tuple(planes), t1 - t0, t2 - t1)
 
 
-def planar_patches(points: np.ndarray, min_points: int = 100, clock=None) -> Segmentation:
-    """Open3D's detect_planar_patches; each point gets the label of the first patch box containing it."""
+def planar_patches(points: np.ndarray, min_points: int = 100, max_rms: float = 0.01, clock=None) -> Segmentation:
+    """Open3D's detect_planar_patches; each point gets the label of the first patch box containing it.
+
+    Patches whose points lie farther than `max_rms` [m] (RMS) from the patch plane are dropped, as in
+    region growing: a curved surface is not a plane to stand on.
+    """
     import time
 
     clock = clock or time.perf_counter
@@ -142,7 +149,11 @@ def planar_patches(points: np.ndarray, min_points: int = 100, clock=None) -> Seg
         normal = np.asarray(box.R)[:, 2]
         if abs(normal[2]) < 1e-6:
             continue
+        plane = Plane.from_normal(normal, np.asarray(box.center))
+        dist = pts[idx] @ np.asarray(plane.normal) + plane.offset
+        if math.sqrt(float(np.mean(dist**2))) > max_rms:
+            continue
         labels[idx] = len(planes)
-        planes.append(Plane.from_normal(normal, np.asarray(box.center)))
+        planes.append(plane)
     t2 = clock()
     return Segmentation(pts, labels, tuple(planes), t1 - t0, t2 - t1)

@@ -188,3 +188,16 @@ def test_request_rejects_nan_poses_and_bad_sides() -> None:
         PlanRequest(Pose2D(0, 0.1, 0), Pose2D(0, -0.1, 0), Pose2D(1, 0, 0), params=None)  # type: ignore[arg-type]
     r = PlanRequest.standing(Pose2D(0, 0, math.pi / 2), Pose2D(1, 0, 0))
     assert r.start_left.x == pytest.approx(-0.1) and r.start_right.x == pytest.approx(0.1)
+
+
+def test_params_updated_from_plain_values_validates_and_rejects_unknown_names() -> None:
+    p = PlannerParams()
+    q = p.updated({"dx": 0.08, "mode": "lazy", "successors": [[0.2, 0.2, 0.0], [0.0, 0.2, 0.0]]})
+    assert q.dx == 0.08 and q.mode == PerceptionMode.LAZY and len(q.successors.offsets) == 2
+    assert p.dx == 0.04  # the original is untouched
+    with pytest.raises(InvalidParameter, match="no field"):
+        p.updated({"dxx": 0.1})
+    with pytest.raises(InvalidParameter, match="dtheta"):
+        p.updated({"dtheta": 0})
+    with pytest.raises(InvalidParameter, match="outside"):
+        p.updated({"successors": [[0.0, 0.0, 0.0]]})

@@ -130,3 +130,30 @@ def test_integration_rejects_a_non_rigid_motion() -> None:
     hm = build(np.zeros((1, 3)), spec)
     with pytest.raises(InvalidHeightmapValue):
         integrate(hm, np.zeros((2, 3)), np.diag([2.0, 1, 1, 1]))
+
+
+def test_environment_model_accumulates_views_and_feeds_the_planner() -> None:
+    from domain.footstep.params import PlannerParams
+    from domain.footstep.perceiver import LocalPerceiver
+    from domain.footstep.planner import plan
+    from domain.footstep.request import PlanRequest, Pose2D
+    from domain.heightmap import HeightmapParams, update
+
+    t = terrain.stairs(n_steps=3, seed=0, width=2.0)
+    rng = np.random.default_rng(3)
+    p = HeightmapParams(resolution=0.02, half_size=2.0, kernel=2)
+    model = None
+    for _ in range(3):  # three sparse views from a standing robot
+        view = t.points[rng.random(len(t.points)) < 0.15]
+        model = update(model, view, np.eye(4), p)
+    assert model is not None
+    single = update(None, t.points[rng.random(len(t.points)) < 0.15], None, p)
+    assert model.raw.coverage > single.raw.coverage
+    params = PlannerParams(time_budget=30.0)
+    r = plan(PlanRequest.standing(Pose2D(0, 0, 0), Pose2D(1.8, 0, 0), params), LocalPerceiver(model.points(), params))
+    assert r.reached
+    assert r.steps[-1].position[2] == pytest.approx(0.36, abs=0.03)
+    with pytest.raises(InvalidHeightmapValue):
+        update(model, t.points, None)
+    with pytest.raises(InvalidHeightmapValue):
+        HeightmapParams(kernel=-1)

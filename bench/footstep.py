@@ -1,0 +1,184 @@
+"""Benchmark of footstep planning (thesis Tables 4.1, 4.2, 4.3) and the quantisation sweep.
+
+Runs in one process, side by side: the collaborative planner with the environment-plane approximation
+(optimistic, Alg. 6) and without it (lazy, Alg. 5), and the separative baseline (whole-cloud region
+growing, or Open3D planar patches, then planning on the planes), on synthetic flat, stairs and hills
+clouds with goals about 3 m away; then a sweep over the quantisation step; then the cloud-size scaling
+of both approaches; then heightmap pipeline timings. One JSON object per line on stdout.
+
+    .venv/bin/python bench/footstep.py [--repeat N] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from domain.footstep import terrain  # noqa: E402
+from domain.footstep.params import PerceptionMode, PlannerParams  # noqa: E402
+from domain.footstep.perceiver import LocalPerceiver  # noqa: E402
+from domain.footstep.plane_perceiver import PlanePerceiver  # noqa: E402
+from domain.footstep.planner import plan  # noqa: E402
+from domain.footstep.request import PlanRequest, PlanResult, Pose2D  # noqa: E402
+from domain.footstep.segmentation import planar_patches, region_growing  # noqa: E402
+from domain.heightmap import GridSpec, build, fill_holes, integrate, match_scans, planar_transform, virtual_scan  # noqa: E402
+
+TERRAINS: dict[str, Callable[[], terrain.Terrain]] = {
+    "flat": lambda: terrain.flat(length=4.5, width=2.5),
+    "stairs": lambda: terrain.stairs(n_steps=5, riser=0.13, tread=0.28, run_up=0.8, landing=1.2, width=2.5),
+    "hills": lambda: terrain.hills(length=4.5, width=2.5, amplitude=0.08),
+}
+GOALS: dict[str, tuple[float, float, float]] = {"straight": (3.0, 0.0, 0.0), "turn": (2.8, 0.8, 0.6)}
+
+
+def emit(**row: object) -> None:
+    print(json.dumps(row), flush=True)
+
+
+def path_length(r: PlanResult) -> float:
+    pts = [np.array([s.x, s.y]) for s in r.steps]
+    return float(sum(np.linalg.norm(b - a) for a, b in zip(pts, pts[1:], strict=False)))
+
+
+def collaborative(t: terrain.Terrain, goal: tuple[float, float, float], params: PlannerParams) -> dict:
+    c0 = time.perf_counter()
+    per = LocalPerceiver(t.points, params)
+    t_index = time.perf_counter() - c0
+    r = plan(PlanRequest.standing(Pose2D(*t.start), Pose2D(*goal), params), per)
+    s = r.stats
+    return dict(status=r.status.value, steps=len(r.steps), t_total=t_index + s.t_total,
+                t_P=t_index + s.t_perception, t_M=s.t_planning, t_index=t_index, t_search=s.t_total,
+                open=s.open_pushed, open_left=s.open_left, closed=s.closed, expanded=s.expanded,
+                plane_fits=s.plane_fits, support_checks=s.support_checks, refined=s.refined,
+                path_m=path_length(r), reason=r.reason)
+
+
+def separative(t: terrain.Terrain, goal: tuple[float, float, float], params: PlannerParams, segmenter: str) -> dict:
+    seg = region_growing(t.points) if segmenter == "region_growing" else planar_patches(t.points)
+    c0 = time.perf_counter()
+    per = PlanePerceiver(seg, params)
+    t_index = time.perf_counter() - c0
+    r = plan(PlanRequest.standing(Pose2D(*t.start), Pose2D(*goal), params), per)
+    s = r.stats
+    t_model = seg.t_normals + seg.t_segment
+    return dict(status=r.status.value, steps=len(r.steps), t_total=t_model + t_index + s.t_total,
+                t_P=t_model + t_index + s.t_perception, t_M=s.t_planning, t_normals=seg.t_normals,
+                t_segment=seg.t_segment, planes=len(seg.planes), planar_fraction=float((seg.labels >= 0).mean()),
+                open=s.open_pushed, open_left=s.open_left, closed=s.closed, expanded=s.expanded,
+                path_m=path_length(r), reason=r.reason)
+
+
+def median_rows(fn: Callable[[], dict], repeat: int) -> dict:
+    rows = [fn() for _ in range(repeat)]
+    out = dict(rows[0])
+    for k in ("t_total", "t_P", "t_M", "t_index", "t_search", "t_normals", "t_segment"):
+        if k in out:
+            out[k] = round(statistics.median(r[k] for r in rows), 5)
+    out["repeat"] = repeat
+    return out
+
+
+def tables(repeat: int, approaches: list[str]) -> None:
+    for env, make in TERRAINS.items():
+        t = make()
+        for gname, goal in GOALS.items():
+            best_collab = None
+            for approach in approaches:
+                if approach.startswith("collaborative"):
+                    mode = PerceptionMode.OPTIMISTIC if approach == "collaborative/plane" else PerceptionMode.LAZY
+                    params = PlannerParams(mode=mode, time_budget=5.0)
+                    row = median_rows(lambda params=params: collaborative(t, goal, params), repeat)
+                    if best_collab is None or row["t_total"] < best_collab:
+                        best_collab = row["t_total"]
+                else:
+                    params = PlannerParams(time_budget=5.0)
+                    seg = approach.split("/")[1]
+                    row = median_rows(lambda params=params, seg=seg: separative(t, goal, params, seg),
+                                      max(1, repeat // 2))
+                    if best_collab:
+                        row["x_slower_than_collaborative"] = round(row["t_total"] / best_collab, 1)
+                emit(table="4.1/4.3", env=env, goal=gname, goal_pose=goal, points=len(t.points), approach=approach,
+                     **row)
+
+
+def sweep(repeat: int) -> None:
+    for env, make in TERRAINS.items():
+        t = make()
+        for gname, goal in GOALS.items():
+            for dxy in (0.02, 0.04, 0.08, 0.12):
+                for dth in (0.1, 0.2, 0.3):
+                    params = PlannerParams(dx=dxy, dy=dxy, dtheta=dth, time_budget=2.0)
+                    row = median_rows(lambda params=params: collaborative(t, goal, params), repeat)
+                    emit(table="quantisation_sweep", env=env, goal=gname, dx=dxy, dtheta=dth,
+                         **{k: row[k] for k in ("status", "steps", "path_m", "t_total", "t_P", "t_M", "open", "closed",
+                                                "repeat")})
+
+
+def scaling(repeat: int) -> None:
+    """Field of view and density: the separative cost grows with the cloud, the collaborative one barely."""
+    for spacing, width in ((0.03, 2.0), (0.02, 2.5), (0.015, 4.0), (0.01, 4.0)):
+        t = terrain.stairs(n_steps=5, riser=0.13, tread=0.28, run_up=0.8, landing=1.2, width=width, spacing=spacing)
+        goal = GOALS["straight"]
+        params = PlannerParams(time_budget=5.0)
+        col = median_rows(lambda params=params, t=t: collaborative(t, goal, params), repeat)
+        sep = median_rows(lambda params=params, t=t: separative(t, goal, params, "region_growing"), 1)
+        emit(table="cloud_scaling", env="stairs", spacing=spacing, width=width, points=len(t.points),
+             collaborative_t_total=col["t_total"], collaborative_status=col["status"],
+             separative_t_total=sep["t_total"], separative_status=sep["status"],
+             ratio=round(sep["t_total"] / col["t_total"], 1))
+
+
+def heightmap(repeat: int) -> None:
+    t = terrain.stairs(n_steps=5, riser=0.13, tread=0.28, run_up=0.8, landing=1.2, width=4.0, spacing=0.01)
+    rng = np.random.default_rng(0)
+    sparse = t.points[rng.random(len(t.points)) < 0.3]
+    spec = GridSpec(-0.5, -2.0, 0.02, 225, 200)
+    timings: dict[str, list[float]] = {"build": [], "fill_n2": [], "integrate": [], "scan": [], "icp": []}
+    for _ in range(repeat):
+        c = time.perf_counter()
+        hm = build(sparse, spec)
+        timings["build"].append(time.perf_counter() - c)
+        c = time.perf_counter()
+        filled = fill_holes(hm, 2)
+        timings["fill_n2"].append(time.perf_counter() - c)
+        c = time.perf_counter()
+        integrate(hm, sparse, planar_transform(-0.1, 0.0, 0.02))
+        timings["integrate"].append(time.perf_counter() - c)
+        walls = np.column_stack((rng.uniform(-3, 3, 20000), np.full(20000, 2.0), rng.uniform(0, 2, 20000)))
+        c = time.perf_counter()
+        s1 = virtual_scan(walls, 1.0)
+        timings["scan"].append(time.perf_counter() - c)
+        c = time.perf_counter()
+        match_scans(s1.points, s1.points + 0.01)
+        timings["icp"].append(time.perf_counter() - c)
+    emit(table="heightmap", cloud_points=len(sparse), cells=spec.nx * spec.ny, coverage_raw=round(hm.coverage, 3),
+         coverage_filled=round(filled.coverage, 3),
+         **{f"t_{k}": round(statistics.median(v), 5) for k, v in timings.items()})
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--quick", action="store_true", help="tables only, fewer repeats")
+    args = ap.parse_args()
+    approaches = ["collaborative/plane", "collaborative/no_plane", "separative/region_growing",
+                  "separative/planar_patches"]
+    tables(args.repeat, approaches)
+    if args.quick:
+        return
+    sweep(max(1, args.repeat // 2))
+    scaling(args.repeat)
+    heightmap(args.repeat)
+
+
+if __name__ == "__main__":
+    main()
