@@ -98,8 +98,9 @@ class Publisher:
 class Bus:
     """One Zenoh session for one robot's keys, bridged into the running asyncio loop."""
 
-    def __init__(self, config: BusConfig) -> None:
+    def __init__(self, config: BusConfig, zenoh_config_file: str | None = None) -> None:
         self.config = config
+        self.zenoh_config_file = zenoh_config_file
         self.keys = Keys(config.robot)
         self._session: zenoh.Session | None = None
         self._loop: asyncio.AbstractEventLoop | None = None
@@ -118,9 +119,14 @@ class Bus:
         """Open the Zenoh session (in a worker thread: it may take a few ms to connect)."""
         self._loop = asyncio.get_running_loop()
         try:
-            self._session = await asyncio.to_thread(zenoh.open, self.config.to_zenoh())
-        except zenoh.ZError as exc:
-            raise BusError(f"cannot open zenoh session ({self.config}): {exc}") from exc
+            if self.zenoh_config_file:
+                zconfig = zenoh.Config.from_file(self.zenoh_config_file)
+            else:
+                zconfig = self.config.to_zenoh()
+            self._session = await asyncio.to_thread(zenoh.open, zconfig)
+        except (zenoh.ZError, OSError, ValueError) as exc:
+            where = self.zenoh_config_file or self.config
+            raise BusError(f"cannot open zenoh session ({where}): {exc}") from exc
 
     async def close(self) -> None:
         """Cancel serving tasks, undeclare everything, close the session."""

@@ -175,8 +175,9 @@ async def cmd_router(args: argparse.Namespace) -> int:
     loop = asyncio.get_running_loop()
     for sig in (signal.SIGTERM, signal.SIGINT):
         loop.add_signal_handler(sig, stop.set)
-    async with Bus(config) as bus:
-        print(json.dumps({"router": bus.zid(), "listen": list(config.listen), "connect": list(config.connect)}), flush=True)
+    async with Bus(config, zenoh_config_file=args.config) as bus:
+        where = {"config": args.config} if args.config else {"listen": list(config.listen), "connect": list(config.connect)}
+        print(json.dumps({"router": bus.zid(), **where}), flush=True)
         await stop.wait()
     return 0
 
@@ -232,6 +233,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_echo)
 
     p = sub.add_parser("router", help="run a bare Zenoh router")
+    p.add_argument("--config", default=None, help="a Zenoh JSON5 config file (e.g. deploy/configs/*.json5)")
     p.add_argument("--listen", action="append", default=None)
     p.add_argument("--connect", action="append", default=None)
     p.set_defaults(func=cmd_router)
