@@ -41,6 +41,6 @@ class RobotParams:
     gripper_kp: float = 60.0
     gripper_force: float = 15.0
     gripper_armature: float = 0.01
-    gripper_damping: float = 0.5
+    gripper_damping: float = 0.05
     finger_friction: float = 1.5
     sole_friction: float = 1.0

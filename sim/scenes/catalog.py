@@ -30,6 +30,8 @@ CABLE_PARKED_M = (500.0, 500.0, CABLE_RADIUS_M)
 STAIR_RISERS_M: tuple[float, ...] = (0.10, 0.125, 0.15)
 STAIR_TREAD_M = 0.30
 STAIR_START_X_M = 0.8
+HILLS_MAX_M = 0.15
+"""Highest point of the hills terrain [m]."""
 STAIR_HALF_WIDTH_M = 0.6
 
 
@@ -266,8 +268,10 @@ def _hills_heights(nrow: int, ncol: int, rx: float, ry: float) -> tuple[tuple[fl
                 for bx, by, a, s in bumps
             )
             row.append(round(h, 5))
-        rows.append(tuple(row))
-    return tuple(rows)
+        rows.append(row)
+    peak = max(max(r) for r in rows)
+    scale = HILLS_MAX_M / peak  # overlapping bumps: rescale so the highest point is HILLS_MAX_M
+    return tuple(tuple(round(h * scale, 5) for h in r) for r in rows)
 
 
 def hills() -> Scene:
