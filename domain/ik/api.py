@@ -1,0 +1,318 @@
+"""Public entry points of the IK: solve_reach and solve_trajectory; they answer, they do not raise.
+
+Bad input (unknown arm or frame, NaN or malformed target or configuration) and impossible goals
+(unreachable, in collision, off balance, out of time) come back as an infeasible result with a
+reason, a message and the best residual found. Only a malformed IkParams raises (IkInputError),
+at its construction.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from domain.ik.errors import IkInputError
+from domain.ik.ik_model import ARMS, IkModel, load_ik_model, tool_frame
+from domain.ik.params import IkParams
+from domain.ik.paths import sample_path
+from domain.ik.problem import ReachProblem, TrajectoryProblem
+from domain.ik.result import IkResult, Infeasibility, TrajectoryResult
+from domain.ik.solver import Constraints, SolveOutcome, WholeBodySolver
+from domain.ik.support_polygon import support_polygon
+from domain.robot import talos
+
+TARGET_PROBE_RADIUS_M = 0.02
+"""A target whose probe sphere of this radius intersects the body (not the moving arm) is in collision [m]."""
+
+_local = threading.local()
+
+
+def solver() -> WholeBodySolver:
+    """This thread's solver (data buffers are per thread; the model is shared)."""
+    s = getattr(_local, "solver", None)
+    if s is None:
+        s = WholeBodySolver(load_ik_model())
+        _local.solver = s
+    return s
+
+
+def _arm_chain_joints(model: pin.Model, arm: str) -> set[int]:
+    return {jid for jid in range(model.njoints) if model.names[jid].startswith(f"arm_{arm}_")}
+
+
+def _resolve_frame(ik: IkModel, arm: str, frame: str) -> int:
+    if arm not in ARMS:
+        raise _Answer(Infeasibility.UNKNOWN_ARM, f"unknown arm {arm!r}; expected one of {ARMS}")
+    name = tool_frame(arm) if frame == "tool" else frame
+    if not isinstance(name, str) or not ik.model.existFrame(name):
+        raise _Answer(Infeasibility.UNKNOWN_FRAME, f"unknown frame {frame!r}")
+    fid = int(ik.model.getFrameId(name))
+    if ik.model.frames[fid].parentJoint not in _arm_chain_joints(ik.model, arm):
+        raise _Answer(Infeasibility.UNKNOWN_FRAME, f"frame {frame!r} is not on the {arm} arm")
+    return fid
+
+
+def _check_target(target: object, name: str) -> pin.SE3:
+    if not isinstance(target, pin.SE3):
+        raise _Answer(Infeasibility.INVALID_INPUT, f"{name} must be a pinocchio.SE3")
+    if not (np.all(np.isfinite(target.translation)) and np.all(np.isfinite(target.rotation))):
+        raise _Answer(Infeasibility.INVALID_INPUT, f"{name} has NaN or infinite entries")
+    r = target.rotation
+    if np.abs(r.T @ r - np.eye(3)).max() > 1e-6 or np.linalg.det(r) < 0:
+        raise _Answer(Infeasibility.INVALID_INPUT, f"{name}.rotation is not a rotation matrix")
+    return target
+
+
+def _check_q(ik: IkModel, q_init: object) -> np.ndarray:
+    q = np.asarray(q_init, dtype=float) if isinstance(q_init, (np.ndarray, list, tuple)) else None
+    if q is None or q.shape != (ik.full.nq,):
+        shape = getattr(q, "shape", type(q_init).__name__)
+        raise _Answer(Infeasibility.INVALID_INPUT, f"q_init must have shape ({ik.full.nq},), got {shape}")
+    if not np.all(np.isfinite(q)):
+        raise _Answer(Infeasibility.INVALID_INPUT, "q_init has NaN or infinite entries")
+    norm = float(np.linalg.norm(q[3:7]))
+    if abs(norm - 1.0) > 1e-3:
+        raise _Answer(Infeasibility.INVALID_INPUT, f"q_init base quaternion has norm {norm:.4f}, not 1")
+    q = q.copy()
+    q[3:7] /= norm
+    return q
+
+
+class _Answer(Exception):
+    """Internal: an early infeasible answer."""
+
+    def __init__(self, reason: Infeasibility, message: str) -> None:
+        super().__init__(message)
+        self.reason = reason
+        self.message = message
+
+
+def _constraints(s: WholeBodySolver, q: np.ndarray, params: IkParams) -> Constraints:
+    s.update(q, with_distances=False)
+    frames = tuple(s.ik.frame_id(talos.SOLE_FRAMES[side]) for side in ("left", "right"))
+    soles = tuple(s.data.oMf[f].copy() for f in frames)
+    polygon = support_polygon(list(soles))
+    com = s.data.com[0][:2].copy()
+    if polygon.signed_distance(com) < params.com_margin_m:
+        com = polygon.centroid()
+    return Constraints(
+        sole_frames=(frames[0], frames[1]),
+        sole_targets=(soles[0], soles[1]),
+        com_target_xy=com,
+        polygon=polygon,
+        q_reference=q.copy(),
+    )
+
+
+def _target_in_body(s: WholeBodySolver, arm: str, target: pin.SE3) -> str | None:
+    """Name of a body geometry (not of the moving arm) that the target point lies in, else None."""
+    geom = s.ik.collision
+    pin.updateGeometryPlacements(s.model, s.data, geom, s.gdata)
+    probe = coal.Sphere(TARGET_PROBE_RADIUS_M)
+    probe_tf = coal.Transform3s(np.eye(3), target.translation)
+    request, result = coal.DistanceRequest(), coal.DistanceResult()
+    moving = (f"arm_{arm}_", f"wrist_{arm}_", f"gripper_{arm}_")
+    for k, obj in enumerate(geom.geometryObjects):
+        if obj.name.startswith(moving):
+            continue
+        result.clear()
+        placement = s.gdata.oMg[k]
+        tf = coal.Transform3s(placement.rotation, placement.translation)
+        if coal.distance(probe, probe_tf, obj.geometry, tf, request, result) < 0:
+            return obj.name
+    return None
+
+
+def _result(
+    s: WholeBodySolver,
+    q_full_ref: np.ndarray,
+    outcome: SolveOutcome | None,
+    reason: Infeasibility | None,
+    message: str,
+    started: float,
+    q_fallback: np.ndarray,
+) -> IkResult:
+    elapsed = time.perf_counter() - started
+    if outcome is None:
+        return IkResult(
+            feasible=False,
+            reason=reason,
+            message=message,
+            q=np.array(q_fallback, dtype=float),
+            position_error_m=math.inf,
+            rotation_error_rad=math.inf,
+            feet_error_m=math.inf,
+            com_margin_m=-math.inf,
+            min_distance_m=math.inf,
+            closest_pair=("", ""),
+            iterations=0,
+            compute_time_s=elapsed,
+        )
+    ev = outcome.evaluation
+    pair = s.ik.pair_names[ev.closest_pair] if ev.closest_pair >= 0 else ("", "")
+    return IkResult(
+        feasible=reason is None,
+        reason=reason,
+        message=message,
+        q=s.ik.expand(outcome.q, q_full_ref),
+        position_error_m=ev.position_error_m,
+        rotation_error_rad=ev.rotation_error_rad,
+        feet_error_m=ev.feet_error_m,
+        com_margin_m=ev.com_margin_m,
+        min_distance_m=ev.min_distance_m,
+        closest_pair=pair,
+        iterations=outcome.iterations,
+        compute_time_s=elapsed,
+    )
+
+
+def _classify(outcome: SolveOutcome, params: IkParams) -> tuple[Infeasibility | None, str]:
+    ev = outcome.evaluation
+    residual = f"best residual {ev.position_error_m * 1e3:.1f} mm, {math.degrees(ev.rotation_error_rad):.2f} deg"
+    if outcome.converged:
+        return None, ""
+    if (
+        outcome.acceptable
+        and ev.position_error_m <= params.accept_position_m
+        and ev.rotation_error_rad <= params.accept_rotation_rad
+    ):
+        return None, ""
+    if outcome.timed_out:
+        return Infeasibility.TIMEOUT, f"time limit {params.time_limit_s} s reached after {outcome.iterations} iterations; {residual}"
+    if ev.feet_error_m > params.feet_tolerance_m or ev.com_margin_m < params.com_margin_m - 1e-3:
+        return Infeasibility.BALANCE, f"feet or CoM constraint not met (feet {ev.feet_error_m * 1e3:.1f} mm, CoM margin {ev.com_margin_m * 1e3:.1f} mm); {residual}"
+    if ev.min_distance_m < params.margin_m:
+        return Infeasibility.SELF_COLLISION, f"a considered pair is {ev.min_distance_m * 1e3:.1f} mm apart (margin {params.margin_m * 1e3:.0f} mm); {residual}"
+    if outcome.blocked_by_collision:
+        return Infeasibility.TARGET_IN_COLLISION, f"self-collision avoidance blocks the target; {residual}"
+    return Infeasibility.UNREACHABLE, f"target not reached in {outcome.iterations} iterations; {residual}"
+
+
+def _solve_one(
+    s: WholeBodySolver,
+    q_red: np.ndarray,
+    q_full_ref: np.ndarray,
+    hand: int,
+    arm: str,
+    target: pin.SE3,
+    cons: Constraints,
+    params: IkParams,
+    deadline: float,
+    started: float,
+) -> IkResult:
+    hit = _target_in_body(s, arm, target) if s.ik.model.frames[hand].name == tool_frame(arm) else None
+    if hit is not None:
+        return _result(
+            s, q_full_ref, None, Infeasibility.TARGET_IN_COLLISION,
+            f"target position lies inside {hit}", started, q_full_ref,
+        )
+    frozen = None
+    if not params.move_other_arm:
+        other = "right" if arm == "left" else "left"
+        frozen = np.array(
+            [s.model.joints[j].idx_v for j in sorted(_arm_chain_joints(s.model, other))], dtype=int
+        )
+    outcome = s.solve_pose(q_red, hand, target, cons, params, deadline, frozen)
+    reason, message = _classify(outcome, params)
+    return _result(s, q_full_ref, outcome, reason, message, started, q_full_ref)
+
+
+def _prepare(ik: IkModel, arm: str, frame: str, q_init: object) -> tuple[int, np.ndarray]:
+    hand = _resolve_frame(ik, arm, frame)
+    q = _check_q(ik, q_init)
+    return hand, q
+
+
+def _clip_to_limits(ik: IkModel, q_red: np.ndarray) -> np.ndarray:
+    q = q_red.copy()
+    q[7:] = np.clip(q[7:], ik.q_lower[7:], ik.q_upper[7:])
+    return q
+
+
+def solve_reach(problem: ReachProblem, params: IkParams | None = None) -> IkResult:
+    """Whole-body IK for one hand pose from the robot state `problem.q_init`; never raises for bad input."""
+    params = params or IkParams()
+    s = solver()
+    started = time.perf_counter()
+    try:
+        hand, q_full = _prepare(s.ik, problem.arm, problem.frame, problem.q_init)
+        target = _check_target(problem.target, "target")
+    except _Answer as answer:
+        fallback = np.asarray(problem.q_init, dtype=float) if np.size(problem.q_init) == s.ik.full.nq else np.zeros(s.ik.full.nq)
+        return _result(s, fallback, None, answer.reason, answer.message, started, fallback)
+    q_red = _clip_to_limits(s.ik, s.ik.reduce(q_full))
+    cons = _constraints(s, q_red, params)
+    return _solve_one(
+        s, q_red, q_full, hand, problem.arm, target, cons, params, started + params.time_limit_s, started
+    )
+
+
+def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None) -> TrajectoryResult:
+    """IK for N_traj = params.n_traj waypoints along `problem.path`, each warm-started from the last."""
+    params = params or IkParams()
+    s = solver()
+    started = time.perf_counter()
+    empty = np.zeros((0, 4, 4))
+    try:
+        hand, q_full = _prepare(s.ik, problem.arm, problem.frame, problem.q_init)
+        try:
+            targets = sample_path(problem.path, params.n_traj)
+        except (IkInputError, AttributeError, TypeError, ValueError) as err:
+            raise _Answer(Infeasibility.INVALID_INPUT, f"path could not be sampled: {err}") from err
+        for k, t in enumerate(targets):
+            _check_target(t, f"waypoint {k}")
+    except _Answer as answer:
+        return TrajectoryResult(
+            feasible=False, reason=answer.reason, message=answer.message, targets=empty,
+            waypoints=(), q_trajectory=np.zeros((0, s.ik.full.nq)),
+            compute_time_s=time.perf_counter() - started,
+        )
+    q_red = _clip_to_limits(s.ik, s.ik.reduce(q_full))
+    cons = _constraints(s, q_red, params)
+    deadline = started + params.time_limit_s
+    results: list[IkResult] = []
+    reason: Infeasibility | None = None
+    message = ""
+    for k, target in enumerate(targets):
+        t0 = time.perf_counter()
+        res = _solve_one(s, q_red, q_full, hand, problem.arm, target, cons, params, deadline, t0)
+        results.append(res)
+        if not res.feasible:
+            reason, message = res.reason, f"waypoint {k} of {len(targets)}: {res.message}"
+            break
+        q_red = s.ik.reduce(res.q)
+    return TrajectoryResult(
+        feasible=reason is None,
+        reason=reason,
+        message=message,
+        targets=np.array([t.homogeneous for t in targets]),
+        waypoints=tuple(results),
+        q_trajectory=np.array([r.q for r in results if r.feasible]).reshape(-1, s.ik.full.nq),
+        compute_time_s=time.perf_counter() - started,
+    )
+
+
+def frame_pose(q_full: np.ndarray, arm: str, frame: str = "tool") -> pin.SE3:
+    """Forward kinematics: world pose of an arm's frame at a full configuration [m, rad]."""
+    s = solver()
+    try:
+        fid = _resolve_frame(s.ik, arm, frame)
+    except _Answer as answer:
+        raise IkInputError(answer.message) from None
+    q = s.ik.reduce(np.asarray(q_full, dtype=float))
+    pin.framesForwardKinematics(s.model, s.data, q)
+    return s.data.oMf[fid].copy()
+
+
+def actuated_positions(q_full: np.ndarray) -> np.ndarray:
+    """Joint positions in `talos.ACTUATED_JOINTS` order, taken from a full configuration [rad]."""
+    robot = load_ik_model().full
+    q = np.asarray(q_full, dtype=float)
+    if q.shape != (robot.nq,):
+        raise IkInputError(f"configuration must have shape ({robot.nq},), got {q.shape}")
+    return np.array([q[robot.joints[robot.getJointId(n)].idx_q] for n in talos.ACTUATED_JOINTS])

@@ -1,0 +1,83 @@
+"""Solver parameters of the whole-body IK, including the two quality-time knobs N_collision and N_traj."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from domain.ik.errors import IkInputError
+
+
+@dataclass(frozen=True)
+class IkParams:
+    """Parameters of one IK call; N_collision and N_traj are the thesis's quality-time knobs (7.2.1).
+
+    n_collision: number of self-collision link pairs considered, the most relevant first [-].
+    n_traj: number of waypoints a trajectory is sampled into, both ends included [-].
+    n_max: Newton-Raphson iterations allowed per waypoint (thesis N_max = 100) [-].
+    margin_m: smallest allowed distance between considered link pairs [m].
+    influence_m: distance below which a pair enters the solver as an inequality [m].
+    damper_gain: fraction of the remaining clearance a pair may lose per iteration [-].
+    position_tolerance_m / rotation_tolerance_rad: hand convergence thresholds [m], [rad];
+        iterating stops when they are met.
+    accept_position_m / accept_rotation_rad: a best iterate within these (but not within the
+        convergence thresholds, e.g. when a collision damper slows the last millimetre) is still
+        accepted as feasible [m], [rad].
+    feet_tolerance_m: allowed sole displacement [m] (and the same figure in [rad]).
+    com_margin_m: the CoM must stay this far inside the support polygon [m].
+    max_step_rad: largest joint change per iteration [rad] (base translation in [m]).
+    damping: base Levenberg-Marquardt damping added to the hand task [-].
+    posture_gain: pull towards the initial posture in the null space, per iteration [-].
+    time_limit_s: wall-clock budget of one call; exceeding it gives an infeasible TIMEOUT answer [s].
+    move_other_arm: let the arm that does not carry the task move too (for balance); off by
+        default, which keeps the other arm still and the motion predictable.
+    """
+
+    n_collision: int = 30
+    n_traj: int = 5
+    n_max: int = 100
+    margin_m: float = 0.01
+    influence_m: float = 0.05
+    damper_gain: float = 0.5
+    position_tolerance_m: float = 1e-3
+    rotation_tolerance_rad: float = math.radians(0.5)
+    accept_position_m: float = 0.003
+    accept_rotation_rad: float = math.radians(1.0)
+    feet_tolerance_m: float = 1e-3
+    com_margin_m: float = 0.02
+    max_step_rad: float = 0.3
+    damping: float = 1e-3
+    posture_gain: float = 0.05
+    time_limit_s: float = 2.0
+    move_other_arm: bool = False
+
+    def __post_init__(self) -> None:
+        if self.n_collision < 0:
+            raise IkInputError(f"IkParams.n_collision must be >= 0, got {self.n_collision}")
+        if self.n_traj < 2:
+            raise IkInputError(f"IkParams.n_traj must be >= 2 (both path ends), got {self.n_traj}")
+        if not 1 <= self.n_max <= 10_000:
+            raise IkInputError(f"IkParams.n_max must be in [1, 10000], got {self.n_max}")
+        positive = {
+            "margin_m": self.margin_m,
+            "position_tolerance_m": self.position_tolerance_m,
+            "rotation_tolerance_rad": self.rotation_tolerance_rad,
+            "accept_position_m": self.accept_position_m,
+            "accept_rotation_rad": self.accept_rotation_rad,
+            "feet_tolerance_m": self.feet_tolerance_m,
+            "max_step_rad": self.max_step_rad,
+            "time_limit_s": self.time_limit_s,
+        }
+        for name, value in positive.items():
+            if not (math.isfinite(value) and value > 0):
+                raise IkInputError(f"IkParams.{name} must be a finite positive number, got {value}")
+        if not (math.isfinite(self.influence_m) and self.influence_m > self.margin_m):
+            raise IkInputError(
+                f"IkParams.influence_m must exceed margin_m ({self.margin_m}), got {self.influence_m}"
+            )
+        if not 0 < self.damper_gain <= 1:
+            raise IkInputError(f"IkParams.damper_gain must be in (0, 1], got {self.damper_gain}")
+        for name in ("com_margin_m", "damping", "posture_gain"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise IkInputError(f"IkParams.{name} must be finite and >= 0, got {value}")

@@ -1,0 +1,37 @@
+"""What the IK is asked: reach one hand pose, or follow an end-effector path, from a robot state."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from domain.ik.paths import EndEffectorPath
+
+
+@dataclass(frozen=True)
+class ReachProblem:
+    """Place `frame` of `arm` at `target` (world frame) starting from the full configuration `q_init`.
+
+    arm: 'left' or 'right'.
+    target: desired world pose of the frame [m, rad].
+    q_init: full TALOS configuration (free flyer xyz + quaternion xyzw, then joints) [m, rad];
+        the feet stay where they are in q_init and the CoM stays over them.
+    frame: 'tool' for the grasp centre of the arm's hand, or a frame name of the arm's chain.
+    """
+
+    arm: str
+    target: pin.SE3
+    q_init: np.ndarray
+    frame: str = "tool"
+
+
+@dataclass(frozen=True)
+class TrajectoryProblem:
+    """Move `frame` of `arm` along `path` (world frame), sampled into N_traj waypoints, from `q_init`."""
+
+    arm: str
+    path: EndEffectorPath
+    q_init: np.ndarray
+    frame: str = "tool"

@@ -1,0 +1,84 @@
+"""Answers of the IK: one solved pose or a trajectory, feasible or infeasible with a reason."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+
+
+class Infeasibility(StrEnum):
+    """Why an IK answer is infeasible."""
+
+    UNREACHABLE = "unreachable"
+    TARGET_IN_COLLISION = "target_in_collision"
+    SELF_COLLISION = "self_collision"
+    BALANCE = "balance"
+    INVALID_INPUT = "invalid_input"
+    UNKNOWN_ARM = "unknown_arm"
+    UNKNOWN_FRAME = "unknown_frame"
+    TIMEOUT = "timeout"
+
+
+@dataclass(frozen=True)
+class IkResult:
+    """Outcome of one waypoint.
+
+    feasible: all tasks met within tolerance and every constraint held.
+    reason / message: None and "" when feasible, else why not (message is for people).
+    q: best full configuration found (free flyer + joints, full-model order) [m, rad].
+    position_error_m / rotation_error_rad: hand residual at q [m], [rad].
+    feet_error_m: largest sole displacement at q (translation [m] or rotation [rad]).
+    com_margin_m: distance of the CoM inside the support polygon, negative outside [m].
+    min_distance_m: smallest distance among the considered pairs at q (inf if none) [m].
+    closest_pair: geometry names of that pair ("", "") if none.
+    iterations: Newton-Raphson iterations spent [-].
+    compute_time_s: wall-clock time of the call [s].
+    """
+
+    feasible: bool
+    reason: Infeasibility | None
+    message: str
+    q: np.ndarray
+    position_error_m: float
+    rotation_error_rad: float
+    feet_error_m: float
+    com_margin_m: float
+    min_distance_m: float
+    closest_pair: tuple[str, str]
+    iterations: int
+    compute_time_s: float
+
+
+@dataclass(frozen=True)
+class TrajectoryResult:
+    """Outcome of a trajectory: one IkResult per waypoint that was attempted.
+
+    targets: the waypoint poses as (N, 4, 4) homogeneous matrices [m].
+    waypoints: per-waypoint results; stops at the first infeasible waypoint.
+    q_trajectory: (n_solved, nq) full configurations of the waypoints solved so far [m, rad].
+    """
+
+    feasible: bool
+    reason: Infeasibility | None
+    message: str
+    targets: np.ndarray
+    waypoints: tuple[IkResult, ...]
+    q_trajectory: np.ndarray
+    compute_time_s: float
+
+    @property
+    def iterations(self) -> int:
+        """Iterations summed over all waypoints [-]."""
+        return sum(w.iterations for w in self.waypoints)
+
+    @property
+    def min_distance_m(self) -> float:
+        """Smallest considered pair distance over the waypoints [m]."""
+        return min((w.min_distance_m for w in self.waypoints), default=float("inf"))
+
+    @property
+    def max_position_error_m(self) -> float:
+        """Largest hand position residual over the waypoints [m]."""
+        return max((w.position_error_m for w in self.waypoints), default=float("inf"))

@@ -1,0 +1,296 @@
+"""Whole-body damped-least-squares Newton-Raphson IK with feet, CoM, hand, joint limits and self-collision.
+
+One iteration at configuration q (reduced model, nv = 34):
+1. level 1 (hard): both soles at their initial poses (12 rows), CoM ground position at its
+   target (2 rows), plus the self-collision velocity dampers that the trial step would violate
+   (Faverjon-Tournassoud style: d' >= -xi (d - d_s) for every considered pair closer than the
+   influence distance, after Sugiura et al. [131][132] who treat near pairs as extra tasks);
+2. level 2: the hand pose (6 rows, log6 error), damped least squares with the Sugihara
+   Levenberg-Marquardt damping E + w (E = |e|^2 / 2), in the null space of level 1;
+3. level 3: a small pull to the initial posture in the null space of levels 1 and 2.
+All levels are solved in the weighted-least-norm metric of Chan & Dubey (joint-limit avoidance,
+[130]); the step is scaled to `max_step_rad`, integrated on the configuration manifold and
+clipped to the joint limits. Dampers enter level 1 by a small active set: solve, add the rows the
+step would violate, solve again (at most ACTIVE_SET_ROUNDS times).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from domain.ik.ik_model import IkModel
+from domain.ik.joint_limits import limit_gradient, wln_weights
+from domain.ik.params import IkParams
+from domain.ik.support_polygon import SupportPolygon
+from domain.ik.tasks import distance_jacobian, frame_error, frame_task_jacobian
+
+ACTIVE_SET_ROUNDS = 4
+DAMPER_BUFFER_M = 0.002
+"""The dampers keep pairs this much above the margin, so that linearisation error stays safe [m]."""
+STALL_ITERATIONS = 10
+"""Stop early when the best hand residual has not improved by 1 % for this many iterations [-]."""
+
+
+@dataclass(frozen=True)
+class Constraints:
+    """What stays fixed while the hand moves: sole poses, CoM ground target and support polygon."""
+
+    sole_frames: tuple[int, int]
+    sole_targets: tuple[pin.SE3, pin.SE3]
+    com_target_xy: np.ndarray
+    polygon: SupportPolygon
+    q_reference: np.ndarray
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Residuals of one configuration (reduced model)."""
+
+    position_error_m: float
+    rotation_error_rad: float
+    feet_error_m: float
+    com_margin_m: float
+    min_distance_m: float
+    closest_pair: int
+
+
+@dataclass(frozen=True)
+class SolveOutcome:
+    """Raw outcome of `solve_pose`: best reduced configuration and how it was reached."""
+
+    q: np.ndarray
+    evaluation: Evaluation
+    iterations: int
+    converged: bool
+    timed_out: bool
+    blocked_by_collision: bool
+    acceptable: bool
+
+
+EXACT_DAMPING = 1e-10
+"""Regularisation of the hard levels' pseudo-inverse (keeps it defined when rows are dependent)."""
+
+
+def _damped_pinv(a: np.ndarray, damping2: float) -> np.ndarray:
+    """A^T (A A^T + damping2 I)^-1."""
+    gram = a @ a.T
+    gram[np.diag_indices_from(gram)] += damping2
+    return np.linalg.solve(gram, a).T
+
+
+class WholeBodySolver:
+    """Holds the reduced model's data buffers; one instance per thread (not thread-safe)."""
+
+    def __init__(self, ik_model: IkModel) -> None:
+        self.ik = ik_model
+        self.model = ik_model.model
+        self.data = self.model.createData()
+        self.gdata = pin.GeometryData(ik_model.collision)
+        self._active_pairs = -1
+        self._jcom = np.zeros((3, self.model.nv))
+        self._pair_joints = [
+            (
+                ik_model.collision.geometryObjects[a].parentJoint,
+                ik_model.collision.geometryObjects[b].parentJoint,
+            )
+            for a, b in ik_model.pairs
+        ]
+        nv = self.model.nv
+        self._joint_v = np.arange(6, nv)
+        self._joint_q = np.arange(7, self.model.nq)
+        self._lower = ik_model.q_lower[self._joint_q]
+        self._upper = ik_model.q_upper[self._joint_q]
+
+    # ------------------------------------------------------------------ kinematics
+    def set_pairs(self, n: int) -> int:
+        """Activate the first n ranked pairs (clamped to the available count); returns n used."""
+        n = max(0, min(n, self.ik.n_pairs))
+        if n != self._active_pairs:
+            self.gdata.deactivateAllCollisionPairs()
+            for k in range(n):
+                self.gdata.activateCollisionPair(k)
+            self._active_pairs = n
+        return n
+
+    def update(self, q: np.ndarray, with_distances: bool) -> np.ndarray:
+        """Kinematics, Jacobians and (optionally) the distances of the active pairs at q."""
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        self._jcom = pin.jacobianCenterOfMass(self.model, self.data, True)
+        if with_distances and self._active_pairs > 0:
+            pin.updateGeometryPlacements(self.model, self.data, self.ik.collision, self.gdata)
+            pin.computeDistances(self.ik.collision, self.gdata)
+            results = self.gdata.distanceResults
+            return np.array([results[k].min_distance for k in range(self._active_pairs)])
+        return np.zeros(0)
+
+    def distance_row(self, k: int) -> np.ndarray:
+        """Jacobian row of pair k's distance at the last `update` (distances on)."""
+        res = self.gdata.distanceResults[k]
+        j1, j2 = self._pair_joints[k]
+        return distance_jacobian(
+            self.model, self.data, j1, j2, res.getNearestPoint1(), res.getNearestPoint2(), res.normal
+        )
+
+    def evaluate(
+        self, q: np.ndarray, hand: int, target: pin.SE3, cons: Constraints, distances: np.ndarray
+    ) -> Evaluation:
+        """Residuals at q; assumes `update(q, ...)` was just called and gave `distances`."""
+        m = self.data.oMf[hand]
+        pos = float(np.linalg.norm(target.translation - m.translation))
+        rot = float(np.linalg.norm(pin.log3(m.rotation.T @ target.rotation)))
+        feet = 0.0
+        for fid, sole in zip(cons.sole_frames, cons.sole_targets, strict=True):
+            s = self.data.oMf[fid]
+            feet = max(
+                feet,
+                float(np.linalg.norm(s.translation - sole.translation)),
+                float(np.linalg.norm(pin.log3(s.rotation.T @ sole.rotation))),
+            )
+        margin = cons.polygon.signed_distance(self.data.com[0][:2])
+        if distances.size:
+            k = int(np.argmin(distances))
+            return Evaluation(pos, rot, feet, margin, float(distances[k]), k)
+        return Evaluation(pos, rot, feet, margin, math.inf, -1)
+
+    # ------------------------------------------------------------------ solve
+    def solve_pose(
+        self,
+        q0: np.ndarray,
+        hand: int,
+        target: pin.SE3,
+        cons: Constraints,
+        params: IkParams,
+        deadline: float,
+        frozen_v: np.ndarray | None = None,
+    ) -> SolveOutcome:
+        """Iterate from reduced configuration q0 towards `target` for frame `hand`.
+
+        frozen_v: velocity indices that must not move (e.g. the other arm's joints).
+        """
+        model = self.model
+        nv = model.nv
+        self.set_pairs(params.n_collision)
+        safe = params.margin_m + DAMPER_BUFFER_M
+        q = q0.copy()
+        prev_grad: np.ndarray | None = None
+        best: tuple[float, np.ndarray, Evaluation] | None = None
+        stall = 0
+        blocked = False
+        timed_out = False
+        converged = False
+        iterations = 0
+        identity = np.eye(nv)
+        while True:
+            distances = self.update(q, with_distances=True)
+            ev = self.evaluate(q, hand, target, cons, distances)
+            score = ev.position_error_m + 0.1 * ev.rotation_error_rad
+            ok_constraints = (
+                ev.feet_error_m <= params.feet_tolerance_m
+                and ev.com_margin_m >= params.com_margin_m - 1e-3
+                and ev.min_distance_m >= params.margin_m
+            )
+            improved = best is None or score < 0.99 * best[0]
+            if ok_constraints and (best is None or score < best[0]):
+                best = (score, q.copy(), ev)
+            if (
+                ok_constraints
+                and ev.position_error_m <= params.position_tolerance_m
+                and ev.rotation_error_rad <= params.rotation_tolerance_rad
+            ):
+                converged = True
+                break
+            if iterations >= params.n_max:
+                break
+            if time.perf_counter() > deadline:
+                timed_out = True
+                break
+            stall = 0 if improved else stall + 1
+            if stall >= STALL_ITERATIONS:
+                break
+            iterations += 1
+
+            # weights (Chan-Dubey WLN) as a change of variables dq = S x
+            grad = limit_gradient(q[self._joint_q], self._lower, self._upper)
+            w = np.ones(nv)
+            w[self._joint_v] = wln_weights(grad, prev_grad)
+            prev_grad = grad
+            s = 1.0 / np.sqrt(w)
+            if frozen_v is not None:
+                s[frozen_v] = 0.0
+
+            # level 1: feet + CoM
+            rows, rhs = [], []
+            for fid, sole in zip(cons.sole_frames, cons.sole_targets, strict=True):
+                e, mt = frame_error(self.data, fid, sole)
+                rows.append(frame_task_jacobian(model, self.data, fid, mt))
+                rhs.append(e)
+            rows.append(self._jcom[:2])
+            rhs.append(cons.com_target_xy - self.data.com[0][:2])
+            a1 = np.vstack(rows)
+            b1 = np.concatenate(rhs)
+
+            # hand task
+            e2, mt2 = frame_error(self.data, hand, target)
+            a2 = frame_task_jacobian(model, self.data, hand, mt2)
+            lm = 0.5 * float(e2 @ e2) + params.damping
+
+            # posture (joints only)
+            dq_post = np.zeros(nv)
+            dq_post[self._joint_v] = params.posture_gain * (
+                cons.q_reference[self._joint_q] - q[self._joint_q]
+            )
+
+            near = np.flatnonzero(distances < params.influence_m)
+            near_rows = {int(k): self.distance_row(int(k)) for k in near}
+            near_rhs = {int(k): -params.damper_gain * (distances[k] - safe) for k in near}
+            active: list[int] = [k for k in near_rhs if distances[k] < safe]
+            dq = np.zeros(nv)
+            for _round in range(ACTIVE_SET_ROUNDS + 1):
+                if active:
+                    a1x = np.vstack([a1] + [near_rows[k] for k in active]) * s
+                    b1x = np.concatenate([b1, [near_rhs[k] for k in active]])
+                else:
+                    a1x, b1x = a1 * s, b1
+                p1 = _damped_pinv(a1x, EXACT_DAMPING)
+                x = p1 @ b1x
+                n1 = identity - p1 @ a1x
+                a2s = a2 * s
+                a2n = a2s @ n1
+                x = x + n1 @ (_damped_pinv(a2n, lm) @ (e2 - a2s @ x))
+                post = n1 @ (dq_post * s)
+                post -= _damped_pinv(a2n, EXACT_DAMPING) @ (a2n @ post)
+                dq = s * (x + post)
+                violated = [
+                    k
+                    for k in near_rows
+                    if k not in active and near_rows[k] @ dq < near_rhs[k] - 1e-9
+                ]
+                if not violated:
+                    break
+                active.extend(violated)
+            blocked = bool(active)
+            peak = float(np.abs(dq).max())
+            if peak > params.max_step_rad:
+                dq *= params.max_step_rad / peak
+            q = pin.integrate(model, q, dq)
+            q[self._joint_q] = np.clip(q[self._joint_q], self._lower, self._upper)
+
+        if best is None:
+            distances = self.update(q, with_distances=True)
+            ev = self.evaluate(q, hand, target, cons, distances)
+            best = (math.inf, q.copy(), ev)
+        return SolveOutcome(
+            q=best[1],
+            evaluation=best[2],
+            iterations=iterations,
+            converged=converged,
+            timed_out=timed_out,
+            blocked_by_collision=blocked,
+            acceptable=best[0] < math.inf,
+        )

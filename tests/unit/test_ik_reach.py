@@ -1,0 +1,96 @@
+"""Single-waypoint whole-body reaches: every feasible answer meets the must-hold properties."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from ik_support import (
+    POS_TOL_M,
+    ROT_TOL_RAD,
+    check_solution,
+    pose_error,
+    standing_q,
+    tool_pose_full,
+)
+
+from domain.ik import IkParams, ReachProblem, frame_pose, solve_reach
+
+
+def reachable_target(arm: str, seed: int) -> pin.SE3:
+    """A target that the arm alone reaches: FK of a random arm posture around the default one."""
+    from domain.robot.model import load_talos
+
+    robot = load_talos()
+    rng = np.random.default_rng(seed)
+    q = standing_q()
+    for i in range(1, 8):
+        idx = robot.q_index(f"arm_{arm}_{i}_joint")
+        lo, hi = robot.model.lowerPositionLimit[idx], robot.model.upperPositionLimit[idx]
+        q[idx] = np.clip(q[idx] + rng.uniform(-0.6, 0.6), lo + 0.1, hi - 0.1)
+    q[robot.q_index(f"arm_{arm}_4_joint")] = min(q[robot.q_index(f"arm_{arm}_4_joint")], -0.3)
+    if arm == "left":
+        q[robot.q_index("arm_left_2_joint")] = max(q[robot.q_index("arm_left_2_joint")], 0.15)
+    else:
+        q[robot.q_index("arm_right_2_joint")] = min(q[robot.q_index("arm_right_2_joint")], -0.15)
+    return frame_pose(q, arm)
+
+
+@settings(max_examples=25, deadline=None)
+@given(arm=st.sampled_from(["left", "right"]), seed=st.integers(0, 100_000), n=st.sampled_from([0, 10, 30, 100]))
+def test_feasible_reaches_meet_target_limits_balance_and_margin(arm: str, seed: int, n: int) -> None:
+    q0 = standing_q()
+    target = reachable_target(arm, seed)
+    params = IkParams(n_collision=n)
+    result = solve_reach(ReachProblem(arm, target, q0), params)
+    if not result.feasible:
+        assert result.reason is not None and result.message
+        assert np.isfinite(result.position_error_m)
+        return
+    pe, re = pose_error(tool_pose_full(result.q, arm), target)
+    assert pe <= POS_TOL_M and re <= ROT_TOL_RAD
+    assert result.iterations <= params.n_max
+    check_solution(result.q, q0, params)
+
+
+def test_most_arm_reachable_targets_are_solved() -> None:
+    q0 = standing_q()
+    solved = 0
+    for seed in range(20):
+        arm = "left" if seed % 2 else "right"
+        result = solve_reach(ReachProblem(arm, reachable_target(arm, seed), q0), IkParams(n_collision=30))
+        solved += result.feasible
+    assert solved >= 16
+
+
+def test_forward_reach_uses_the_whole_body_and_keeps_balance() -> None:
+    q0 = standing_q()
+    start = frame_pose(q0, "left")
+    target = pin.SE3(start.rotation, start.translation + np.array([0.35, -0.1, 0.3]))
+    params = IkParams(n_collision=30)
+    result = solve_reach(ReachProblem("left", target, q0), params)
+    assert result.feasible, result.message
+    assert result.position_error_m <= params.position_tolerance_m
+    moved = np.abs(result.q[7:19] - q0[7:19]).max()  # legs moved to hold the CoM
+    assert moved > 1e-3
+    check_solution(result.q, q0, params)
+
+
+def test_result_reports_iterations_time_and_closest_pair() -> None:
+    q0 = standing_q()
+    start = frame_pose(q0, "right")
+    target = pin.SE3(start.rotation, start.translation + np.array([0.2, 0.0, 0.2]))
+    result = solve_reach(ReachProblem("right", target, q0), IkParams(n_collision=30))
+    assert result.feasible
+    assert 1 <= result.iterations <= 100
+    assert result.compute_time_s > 0
+    assert result.closest_pair != ("", "") and result.min_distance_m >= 0.01
+
+
+def test_zero_pairs_reports_no_distance() -> None:
+    q0 = standing_q()
+    start = frame_pose(q0, "right")
+    target = pin.SE3(start.rotation, start.translation + np.array([0.1, 0.0, 0.1]))
+    result = solve_reach(ReachProblem("right", target, q0), IkParams(n_collision=0))
+    assert result.feasible and result.min_distance_m == float("inf")
