@@ -71,14 +71,21 @@ class StandingController:
         gx, gy = float(reading.imu_gyro[0]), float(reading.imu_gyro[1])
         q = self._q_ref.copy()
         lim = p.max_correction
+
+        def clip(v: float) -> float:
+            return -lim if v < -lim else lim if v > lim else v
+
+        hip_pitch, hip_roll = clip(p.k_hip * pitch), clip(p.k_hip * roll)
         for side in ("left", "right"):
-            cop_x, cop_y = self._cop(reading, f"{side}_ankle")
-            d_pitch = np.clip(p.k_ankle * pitch + p.d_ankle * gy + p.k_cop * cop_x, -lim, lim)
-            d_roll = np.clip(p.k_ankle * roll + p.d_ankle * gx - p.k_cop * cop_y, -lim, lim)
-            q[_J[f"leg_{side}_5_joint"]] += d_pitch
-            q[_J[f"leg_{side}_6_joint"]] += d_roll
-            q[_J[f"leg_{side}_3_joint"]] += np.clip(p.k_hip * pitch, -lim, lim)
-            q[_J[f"leg_{side}_2_joint"]] += np.clip(p.k_hip * roll, -lim, lim)
+            cop_x, cop_y = self._cop(reading, f"{side}_ankle") if p.k_cop else (0.0, 0.0)
+            q[_J[f"leg_{side}_5_joint"]] += clip(
+                p.k_ankle * pitch + p.d_ankle * gy + p.k_cop * cop_x
+            )
+            q[_J[f"leg_{side}_6_joint"]] += clip(
+                p.k_ankle * roll + p.d_ankle * gx - p.k_cop * cop_y
+            )
+            q[_J[f"leg_{side}_3_joint"]] += hip_pitch
+            q[_J[f"leg_{side}_2_joint"]] += hip_roll
         return JointCommand(q_des=q, dq_des=self._dq_ref.copy())
 
     @staticmethod

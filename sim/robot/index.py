@@ -86,4 +86,13 @@ class RobotIndex:
 
     def joint_sensors(self, data: mujoco.MjData, prefix: str) -> np.ndarray:
         """All actuated joints' `jpos`, `jvel` or `jtau` readings, in ACTUATED_JOINTS order."""
-        return np.array([data.sensordata[self.sensors[f"{prefix}:{j}"][0]] for j in self.joints])
+        return data.sensordata[self.sensor_block(prefix)]
+
+    def sensor_block(self, prefix: str) -> np.ndarray:
+        """sensordata addresses of one per-joint sensor kind (`jpos`, `jvel`, `jtau`), cached."""
+        cache = self.__dict__.setdefault("_blocks", {})
+        if prefix not in cache:
+            cache[prefix] = np.array(
+                [self.sensors[f"{prefix}:{j}"][0] for j in self.joints], dtype=np.int64
+            )
+        return cache[prefix]

@@ -32,29 +32,34 @@ def read_proprio(
 ) -> ProprioReading:
     """One noisy reading of the robot's own sensors (never ground truth of the world)."""
     n = len(index.joints)
-    q = index.joint_sensors(data, "jpos") + rng.normal(0.0, noise.q, n)
-    dq = index.joint_sensors(data, "jvel") + rng.normal(0.0, noise.dq, n)
-    tau = index.joint_sensors(data, "jtau") + rng.normal(0.0, noise.tau, n)
+    sd = data.sensordata
+    e = rng.standard_normal(3 * n + 3 + 3 + 3 + 6 * len(LIMBS))
+    q = sd[index.sensor_block("jpos")] + noise.q * e[:n]
+    dq = sd[index.sensor_block("jvel")] + noise.dq * e[n : 2 * n]
+    tau = sd[index.sensor_block("jtau")] + noise.tau * e[2 * n : 3 * n]
+    k = 3 * n
     w, x, y, z = index.sensor(data, "imu:quat")
-    small = rng.normal(0.0, noise.orientation, 3) / 2.0
-    dquat = np.array([1.0, *small])
+    dquat = np.array([1.0, *(noise.orientation / 2.0 * e[k : k + 3])])
     quat = np.zeros(4)
     mujoco.mju_mulQuat(quat, np.array([w, x, y, z]), dquat)
     quat /= np.linalg.norm(quat)
-    wrenches = {
-        limb: (
-            index.sensor(data, f"ft:{limb}:force") + rng.normal(0.0, noise.force, 3),
-            index.sensor(data, f"ft:{limb}:torque") + rng.normal(0.0, noise.torque, 3),
+    gyro = index.sensor(data, "imu:gyro") + noise.gyro * e[k + 3 : k + 6]
+    accel = index.sensor(data, "imu:accel") + noise.accel * e[k + 6 : k + 9]
+    k += 9
+    wrenches = {}
+    for limb in LIMBS:
+        wrenches[limb] = (
+            index.sensor(data, f"ft:{limb}:force") + noise.force * e[k : k + 3],
+            index.sensor(data, f"ft:{limb}:torque") + noise.torque * e[k + 3 : k + 6],
         )
-        for limb in LIMBS
-    }
+        k += 6
     return ProprioReading(
         time_s=float(data.time),
         q=q,
         dq=dq,
         tau=tau,
         imu_orientation=np.array([quat[1], quat[2], quat[3], quat[0]]),
-        imu_gyro=index.sensor(data, "imu:gyro") + rng.normal(0.0, noise.gyro, 3),
-        imu_accel=index.sensor(data, "imu:accel") + rng.normal(0.0, noise.accel, 3),
+        imu_gyro=gyro,
+        imu_accel=accel,
         wrenches=wrenches,
     )
