@@ -1,0 +1,1 @@
+"""Symbolic task level: PDDL task models, goals, classical planning, on-condition monitoring."""
