@@ -67,19 +67,22 @@ def sole_rotation(theta: float, normal: tuple[float, float, float]) -> np.ndarra
     z axis = the normal; x axis = the heading (cos, sin, 0) lifted vertically into the plane, so its
     horizontal projection keeps the heading theta exactly.
     """
-    n = np.asarray(normal, dtype=float)
+    nx, ny, nz = normal
     c, s = math.cos(theta), math.sin(theta)
-    x = np.array([c, s, -(n[0] * c + n[1] * s) / n[2]])
-    x /= np.linalg.norm(x)
-    y = np.cross(n, x)
-    return np.column_stack((x, y, n))
+    xz = -(nx * c + ny * s) / nz
+    inv = 1.0 / math.sqrt(1.0 + xz * xz)
+    x0, x1, x2 = c * inv, s * inv, xz * inv
+    # y = n x x
+    y0, y1, y2 = ny * x2 - nz * x1, nz * x0 - nx * x2, nx * x1 - ny * x0
+    return np.array([[x0, y0, nx], [x1, y1, ny], [x2, y2, nz]])
 
 
 def sole_pose(x: float, y: float, theta: float, plane: Plane) -> np.ndarray:
     """SE(3) pose [4x4, m] of the sole centre at (x, y) lifted vertically onto `plane` (thesis proj, Fig. 4.7)."""
-    t = np.eye(4)
+    t = np.zeros((4, 4))
     t[:3, :3] = sole_rotation(theta, plane.normal)
     t[:3, 3] = (x, y, plane.height_at(x, y))
+    t[3, 3] = 1.0
     return t
 
 
@@ -107,18 +110,14 @@ def rectangles_overlap(
 
     Separating-axis test on the four edge normals.
     """
-    axes = []
-    corners = []
-    for x, y, th in (a, b):
-        c, s = math.cos(th), math.sin(th)
-        ux, uy = np.array([c, s]), np.array([-s, c])
-        axes += [ux, uy]
-        ctr = np.array([x, y])
-        corners.append(
-            np.array([ctr + sx * length / 2 * ux + sy * width / 2 * uy for sx in (-1, 1) for sy in (-1, 1)])
-        )
-    for ax in axes:
-        pa, pb = corners[0] @ ax, corners[1] @ ax
-        if pa.max() < pb.min() or pb.max() < pa.min():
+    hl, hw = length / 2, width / 2
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    ca, sa, cb, sb = math.cos(a[2]), math.sin(a[2]), math.cos(b[2]), math.sin(b[2])
+    axes = ((ca, sa), (-sa, ca), (cb, sb), (-sb, cb))
+    for ux, uy in axes:
+        # projection radius of each rectangle on the axis, and the distance of the centres along it
+        ra = hl * abs(ca * ux + sa * uy) + hw * abs(-sa * ux + ca * uy)
+        rb = hl * abs(cb * ux + sb * uy) + hw * abs(-sb * ux + cb * uy)
+        if abs(dx * ux + dy * uy) > ra + rb:
             return False
     return True

@@ -31,6 +31,7 @@ class PlannerParams:
     Quantisation dx, dy [m], dtheta [rad] (grid-cache closed list, eq. 4.25); heuristic weights
     w_g, w_s, w_r [-] (eq. 4.3, 4.5); support radius dr [m] (eq. 4.26); goal tolerance [m, rad];
     time budget [s]; RANSAC threshold [m] and iterations; clearance [m] of points above the sole;
+    surface_tolerance [m]: largest mean distance of the points near the sole to its plane;
     swing_clearance [m]: how far the terrain may rise above both soles along the swing foot's path.
     """
 
@@ -46,6 +47,7 @@ class PlannerParams:
     w_r: float = 0.5
     support_radius: float = 0.03
     sole_clearance: float = 0.025
+    surface_tolerance: float = 0.01
     swing_clearance: float = 0.2
     obstacle_height: float = 1.5
     max_slope: float = 0.35
@@ -59,7 +61,7 @@ class PlannerParams:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        positive = ("dx", "dy", "dtheta", "support_radius", "sole_clearance", "swing_clearance", "obstacle_height", "max_slope",
+        positive = ("dx", "dy", "dtheta", "support_radius", "sole_clearance", "surface_tolerance", "swing_clearance", "obstacle_height", "max_slope",
                     "ransac_threshold", "goal_tolerance", "goal_angle_tolerance", "time_budget", "w_s")
         nonneg = ("w_g", "w_r")
         for f in fields(self):

@@ -30,7 +30,8 @@ class Support(IntEnum):
     PARTIAL = 1
     """Some sample points are supported, or the sole collides with points above it (near an edge)."""
     FULL = 2
-    """Every sample point is supported, nothing sticks up through the sole, the slope is acceptable."""
+    """Every sample point is supported, nothing sticks up through the sole, the slope is acceptable, and
+    the points near the sole lie on its plane (mean distance within surface_tolerance)."""
 
 
 @dataclass(frozen=True)
@@ -114,9 +115,12 @@ class LocalPerceiver:
         dr = self.params.support_radius
         keep = (np.abs(lx) <= HALF_L + dr) & (np.abs(ly) <= HALF_W + dr)
         pts = cand[keep]
-        local = np.column_stack((lx[keep], ly[keep]))
-        extra = pts[:, 3:] if pts.shape[1] > 3 else None
-        return Footprint(x, y, theta, np.ascontiguousarray(pts[:, :3]), local, extra)
+        local = np.empty((len(pts), 2))
+        local[:, 0] = lx[keep]
+        local[:, 1] = ly[keep]
+        if pts.shape[1] > 3:
+            return Footprint(x, y, theta, np.ascontiguousarray(pts[:, :3]), local, pts[:, 3:])
+        return Footprint(x, y, theta, pts, local, None)
 
     def estimate_plane(self, fp: Footprint) -> Plane | None:
         """RANSAC plane [93] on the points under the sole, refined by least squares on its inliers.
@@ -132,8 +136,12 @@ class LocalPerceiver:
         m = p.ransac_iterations
         idx = self._rng.integers(0, n, size=(m, 3))
         a, b, c = pts[idx[:, 0]], pts[idx[:, 1]], pts[idx[:, 2]]
-        normals = np.cross(b - a, c - a)
-        norm = np.linalg.norm(normals, axis=1)
+        u, v = b - a, c - a
+        normals = np.empty_like(u)
+        normals[:, 0] = u[:, 1] * v[:, 2] - u[:, 2] * v[:, 1]
+        normals[:, 1] = u[:, 2] * v[:, 0] - u[:, 0] * v[:, 2]
+        normals[:, 2] = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+        norm = np.sqrt(np.einsum("ij,ij->i", normals, normals))
         ok = norm > 1e-9
         normals[ok] /= norm[ok, None]
         normals[normals[:, 2] < 0] *= -1
@@ -150,9 +158,8 @@ class LocalPerceiver:
             return None
         centre = inl.mean(axis=0)
         q = inl - centre
-        cov = q.T @ q
-        w, v = np.linalg.eigh(cov)
-        normal = v[:, 0]
+        w, vec = np.linalg.eigh(q.T @ q)
+        normal = vec[:, 0]
         if normal[2] < 0:
             normal = -normal
         if normal[2] < self._cos_slope:
@@ -160,7 +167,8 @@ class LocalPerceiver:
         return Plane.from_normal(normal, centre)
 
     def check(self, fp: Footprint, plane: Plane) -> SupportCheck:
-        """Project the footstep onto `plane` and check support (eq. 4.26-4.28) and clearance above the sole."""
+        """Project the footstep onto `plane` and check support (eq. 4.26-4.28), clearance above the sole, and
+        that the cloud under the sole lies on the plane (so an inherited plane cannot drift off the ground)."""
         p = self.params
         pose = sole_pose(fp.x, fp.y, fp.theta, plane)
         if plane.normal[2] < self._cos_slope:
@@ -169,8 +177,10 @@ class LocalPerceiver:
         if len(pts) == 0:
             return SupportCheck(Support.NONE, pose, plane, (0.0, 0.0))
         q = SOLE_SAMPLES_LOCAL @ pose[:3, :3].T + pose[:3, 3]
-        diff = pts[:, None, :] - q[None, :, :]
-        d2 = np.einsum("ijk,ijk->ij", diff, diff)
+        rel = pts - pose[:3, 3]
+        # |p - q|^2 = |p - t|^2 - 2 (p - t).(q - t) + |q - t|^2, without a (k, 5, 3) temporary
+        qr = q - pose[:3, 3]
+        d2 = np.einsum("ij,ij->i", rel, rel)[:, None] - 2.0 * (rel @ qr.T) + np.einsum("ij,ij->i", qr, qr)
         supported = (d2 < p.support_radius**2).any(axis=0)
         n = np.asarray(plane.normal)
         height = pts @ n + plane.offset
@@ -178,7 +188,11 @@ class LocalPerceiver:
         collide = inside & (height > p.sole_clearance) & (height < p.obstacle_height)
         n_sup = int(supported.sum())
         if n_sup == 5 and not collide.any():
-            return SupportCheck(Support.FULL, pose, plane, (0.0, 0.0))
+            near = np.abs(height[inside])
+            near = near[near < p.support_radius]
+            if len(near) and float(near.mean()) <= p.surface_tolerance:
+                return SupportCheck(Support.FULL, pose, plane, (0.0, 0.0))
+            return SupportCheck(Support.PARTIAL, pose, plane, (0.0, 0.0))  # the plane does not fit here
         if n_sup == 0:
             return SupportCheck(Support.NONE, pose, plane, (0.0, 0.0))
         away = np.zeros(2)

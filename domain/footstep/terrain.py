@@ -158,3 +158,54 @@ def wall(wall_x: float = 1.2, wall_height: float = 0.6, thickness: float = 0.08,
             np.broadcast(px, py).shape)
 
     return _finish("wall", x, y, z, faces, height, (0.0, 0.0, 0.0), (length - 1.0, 0.0, 0.0), noise, rng)
+
+
+def cluttered(length: float = 4.5, width: float = 2.5, holes: int = 10, boxes: int = 8, spacing: float = 0.02,
+              noise: float = 0.003, seed: int = 0) -> Terrain:
+    """Flat ground with random round holes (radius 0.15-0.35 m) and boxes (0.25-0.6 m wide, 0.05-0.4 m
+    tall, walls sampled); 0.6 m around the start and goal stay clear. The search has to pick its way."""
+    _check(spacing, noise)
+    if holes < 0 or boxes < 0:
+        raise InvalidParameter(f"cluttered needs holes, boxes >= 0, got {holes}, {boxes}")
+    rng = np.random.default_rng(seed)
+    start, goal = (0.0, 0.0, 0.0), (min(3.0, length - 1.0), 0.0, 0.0)
+    x0, x1, y0, y1 = -0.5, length - 0.5, -width / 2, width / 2
+
+    def clear(cx: float, cy: float, r: float) -> bool:
+        return all(np.hypot(cx - p[0], cy - p[1]) > r + 0.6 for p in (start, goal))
+
+    hole_list: list[tuple[float, float, float]] = []
+    while len(hole_list) < holes:
+        c = (rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(0.15, 0.35))
+        if clear(*c):
+            hole_list.append(c)
+    box_list: list[tuple[float, float, float, float, float]] = []
+    while len(box_list) < boxes:
+        cx, cy = rng.uniform(x0, x1), rng.uniform(y0, y1)
+        sx, sy, h = rng.uniform(0.25, 0.6), rng.uniform(0.25, 0.6), rng.uniform(0.05, 0.4)
+        if clear(cx, cy, max(sx, sy) / 2 * 1.5):
+            box_list.append((cx - sx / 2, cx + sx / 2, cy - sy / 2, cy + sy / 2, h))
+
+    def height(px: np.ndarray, py: np.ndarray) -> np.ndarray:
+        px, py = np.asarray(px, float), np.asarray(py, float)
+        z = np.zeros(np.broadcast(px, py).shape)
+        for bx0, bx1, by0, by1, h in box_list:
+            inside = (px >= bx0) & (px <= bx1) & (py >= by0) & (py <= by1)
+            z = np.where(inside, np.maximum(z, h), z)
+        for hx, hy, r in hole_list:
+            z = np.where(np.hypot(px - hx, py - hy) < r, np.nan, z)
+        return z
+
+    x, y = _grid(x0, x1, y0, y1, spacing, rng, spacing / 4)
+    z = height(x, y)
+    keep = ~np.isnan(z)
+    faces = []
+    for bx0, bx1, by0, by1, h in box_list:
+        zs = np.arange(spacing, h - 1e-9, spacing)
+        for (ax, ay), (bx, by) in (((bx0, by0), (bx1, by0)), ((bx1, by0), (bx1, by1)), ((bx1, by1), (bx0, by1)),
+                                   ((bx0, by1), (bx0, by0))):
+            n = max(2, int(np.hypot(bx - ax, by - ay) / spacing))
+            s = np.linspace(0, 1, n)
+            gs, gz = np.meshgrid(s, zs, indexing="ij")
+            faces.append(np.column_stack((ax + (bx - ax) * gs.ravel(), ay + (by - ay) * gs.ravel(), gz.ravel())))
+    return _finish("cluttered", x[keep], y[keep], z[keep], faces, height, start, goal, noise, rng)

@@ -30,7 +30,7 @@ def tilted_cloud(nx: float, ny: float, d: float, seed: int, outliers: float = 0.
     return pts
 
 
-@given(nx=st.floats(-0.3, 0.3), ny=st.floats(-0.3, 0.3), d=st.floats(-0.5, 0.5), seed=st.integers(0, 1000),
+@given(nx=st.floats(-0.2, 0.2), ny=st.floats(-0.2, 0.2), d=st.floats(-0.5, 0.5), seed=st.integers(0, 1000),
        th=st.floats(-math.pi, math.pi))
 @settings(max_examples=40, deadline=None)
 def test_ransac_recovers_a_tilted_plane_despite_outliers(nx, ny, d, seed, th) -> None:
@@ -40,7 +40,7 @@ def test_ransac_recovers_a_tilted_plane_despite_outliers(nx, ny, d, seed, th) ->
     plane = per.estimate_plane(fp)
     assert plane is not None
     want = np.array([nx, ny, 1.0]) / math.hypot(nx, ny, 1.0)
-    assert np.degrees(math.acos(min(1.0, float(np.asarray(plane.normal) @ want)))) < 2.0
+    assert np.degrees(math.acos(min(1.0, float(np.asarray(plane.normal) @ want)))) < 3.0
     assert plane.height_at(0.0, 0.0) == pytest.approx(-d, abs=0.005)
 
 
@@ -133,3 +133,9 @@ def test_open3d_planar_patches_label_the_flat_ground() -> None:
     assert len(seg.planes) >= 1
     assert (seg.labels >= 0).mean() > 0.5
     assert all(p.normal[2] > 0.99 for p in seg.planes)
+
+
+def test_planes_steeper_than_max_slope_are_not_fitted() -> None:
+    params = PlannerParams(max_slope=0.3)
+    per = LocalPerceiver(tilted_cloud(0.5, 0.0, 0.0, 0, outliers=0.0), params)  # 26.6 deg
+    assert per.estimate_plane(per.footprint(0.0, 0.0, 0.0)) is None

@@ -187,3 +187,14 @@ def test_stairs_with_awkward_treads_need_refinement_or_fine_steps(refine: bool) 
     check_invariants(r, t, params)
     if refine:
         assert r.stats.refined > 0
+
+
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**16), mode=st.sampled_from(list(PerceptionMode)))
+def test_plans_through_clutter_keep_the_invariants_whatever_the_outcome(seed, mode) -> None:
+    t = terrain.cluttered(length=3.5, width=2.0, holes=6, boxes=5, seed=seed)
+    params = PlannerParams(mode=mode, dx=0.08, dy=0.08, dtheta=0.2, max_expansions=400, seed=seed, **DETERMINISTIC)
+    result = plan(PlanRequest.standing(Pose2D(*t.start), Pose2D(*t.goal), params), LocalPerceiver(t.points, params))
+    assert result.status in (PlanStatus.REACHED, PlanStatus.PARTIAL, PlanStatus.NO_PLAN)
+    assert (result.status == PlanStatus.REACHED) == (result.reason == "")
+    check_invariants(result, t, params)
