@@ -109,19 +109,36 @@ def _constraints(s: WholeBodySolver, q: np.ndarray, params: IkParams) -> Constra
     )
 
 
+def _bounding_radius(geometry: coal.CollisionGeometry) -> float:
+    """Radius of a sphere about the geometry's origin that contains it [m]."""
+    geometry.computeLocalAABB()
+    box = geometry.aabb_local
+    corners = np.abs(np.array([box.min_, box.max_]))
+    return float(np.linalg.norm(corners.max(axis=0)))
+
+
+_RADII: dict[int, np.ndarray] = {}
+
+
 def _target_in_body(s: WholeBodySolver, arm: str, target: pin.SE3) -> str | None:
     """Name of a body geometry (not of the moving arm) that the target point lies in, else None."""
     geom = s.ik.collision
+    radii = _RADII.get(id(geom))
+    if radii is None:
+        radii = np.array([_bounding_radius(o.geometry) for o in geom.geometryObjects])
+        _RADII[id(geom)] = radii
     pin.updateGeometryPlacements(s.model, s.data, geom, s.gdata)
     probe = coal.Sphere(TARGET_PROBE_RADIUS_M)
     probe_tf = coal.Transform3s(np.eye(3), target.translation)
     request, result = coal.DistanceRequest(), coal.DistanceResult()
     moving = (f"arm_{arm}_", f"wrist_{arm}_", f"gripper_{arm}_")
     for k, obj in enumerate(geom.geometryObjects):
+        placement = s.gdata.oMg[k]
+        if np.linalg.norm(placement.translation - target.translation) > radii[k] + TARGET_PROBE_RADIUS_M:
+            continue
         if obj.name.startswith(moving):
             continue
         result.clear()
-        placement = s.gdata.oMg[k]
         tf = coal.Transform3s(placement.rotation, placement.translation)
         if coal.distance(probe, probe_tf, obj.geometry, tf, request, result) < 0:
             return obj.name

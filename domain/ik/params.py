@@ -45,7 +45,7 @@ class IkParams:
     accept_rotation_rad: float = math.radians(1.0)
     feet_tolerance_m: float = 1e-3
     com_margin_m: float = 0.02
-    max_step_rad: float = 0.3
+    max_step_rad: float = 0.5
     damping: float = 1e-3
     posture_gain: float = 0.05
     time_limit_s: float = 2.0

@@ -6,7 +6,7 @@ One iteration at configuration q (reduced model, nv = 34):
    (Faverjon-Tournassoud style: d' >= -xi (d - d_s) for every considered pair closer than the
    influence distance, after Sugiura et al. [131][132] who treat near pairs as extra tasks);
 2. level 2: the hand pose (6 rows, log6 error), damped least squares with the Sugihara
-   Levenberg-Marquardt damping E + w (E = |e|^2 / 2), in the null space of level 1;
+   Levenberg-Marquardt damping E + w (E = LM_FACTOR |e|^2), in the null space of level 1;
 3. level 3: a small pull to the initial posture in the null space of levels 1 and 2.
 All levels are solved in the weighted-least-norm metric of Chan & Dubey (joint-limit avoidance,
 [130]); the step is scaled to `max_step_rad`, integrated on the configuration manifold and
@@ -27,9 +27,11 @@ from domain.ik.ik_model import IkModel
 from domain.ik.joint_limits import limit_gradient, wln_weights
 from domain.ik.params import IkParams
 from domain.ik.support_polygon import SupportPolygon
-from domain.ik.tasks import distance_jacobian, frame_error, frame_task_jacobian
+from domain.ik.tasks import frame_error, frame_task_jacobian
 
 ACTIVE_SET_ROUNDS = 4
+LM_FACTOR = 0.02
+"""Sugihara damping E = LM_FACTOR |e|^2 (thesis-era LM uses 1/2; measured: 0.02 converges in fewer iterations) [-]."""
 DAMPER_BUFFER_M = 0.002
 """The dampers keep pairs this much above the margin, so that linearisation error stays safe [m]."""
 STALL_ITERATIONS = 10
@@ -79,7 +81,7 @@ EXACT_DAMPING = 1e-10
 def _damped_pinv(a: np.ndarray, damping2: float) -> np.ndarray:
     """A^T (A A^T + damping2 I)^-1."""
     gram = a @ a.T
-    gram[np.diag_indices_from(gram)] += damping2
+    gram.flat[:: gram.shape[0] + 1] += damping2
     return np.linalg.solve(gram, a).T
 
 
@@ -93,6 +95,7 @@ class WholeBodySolver:
         self.gdata = pin.GeometryData(ik_model.collision)
         self._active_pairs = -1
         self._jcom = np.zeros((3, self.model.nv))
+        self._jcache = {}
         self._pair_joints = [
             (
                 ik_model.collision.geometryObjects[a].parentJoint,
@@ -121,6 +124,7 @@ class WholeBodySolver:
         """Kinematics, Jacobians and (optionally) the distances of the active pairs at q."""
         pin.computeJointJacobians(self.model, self.data, q)
         pin.updateFramePlacements(self.model, self.data)
+        self._jcache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._jcom = pin.jacobianCenterOfMass(self.model, self.data, True)
         if with_distances and self._active_pairs > 0:
             pin.updateGeometryPlacements(self.model, self.data, self.ik.collision, self.gdata)
@@ -129,13 +133,31 @@ class WholeBodySolver:
             return np.array([results[k].min_distance for k in range(self._active_pairs)])
         return np.zeros(0)
 
+    def _joint_jacobian(self, joint: int) -> tuple[np.ndarray, np.ndarray]:
+        cached = self._jcache.get(joint)
+        if cached is None:
+            j = pin.getJointJacobian(self.model, self.data, joint, pin.LOCAL_WORLD_ALIGNED)
+            cached = (j, self.data.oMi[joint].translation.copy())
+            self._jcache[joint] = cached
+        return cached
+
     def distance_row(self, k: int) -> np.ndarray:
-        """Jacobian row of pair k's distance at the last `update` (distances on)."""
+        """Jacobian row of pair k's distance at the last `update` (distances on).
+
+        d' = n . (v_p2 - v_p1), with v_p = J_v - [p - o]x J_w for a point p of a body whose joint
+        origin is o (see `tasks.distance_jacobian`, against which this cached form is tested).
+        """
         res = self.gdata.distanceResults[k]
         j1, j2 = self._pair_joints[k]
-        return distance_jacobian(
-            self.model, self.data, j1, j2, res.getNearestPoint1(), res.getNearestPoint2(), res.normal
-        )
+        n = res.normal
+        row = np.zeros(self.model.nv)
+        for joint, point, sign in ((j2, res.getNearestPoint2(), 1.0), (j1, res.getNearestPoint1(), -1.0)):
+            if joint == 0:
+                continue
+            jac, origin = self._joint_jacobian(joint)
+            # n . (J_v - [r]x J_w) = n . J_v + (r x n) . J_w   since n.(w x r) = w.(r x n)
+            row += sign * (n @ jac[:3] + np.cross(point - origin, n) @ jac[3:])
+        return row
 
     def evaluate(
         self, q: np.ndarray, hand: int, target: pin.SE3, cons: Constraints, distances: np.ndarray
@@ -238,7 +260,7 @@ class WholeBodySolver:
             # hand task
             e2, mt2 = frame_error(self.data, hand, target)
             a2 = frame_task_jacobian(model, self.data, hand, mt2)
-            lm = 0.5 * float(e2 @ e2) + params.damping
+            lm = LM_FACTOR * float(e2 @ e2) + params.damping
 
             # posture (joints only)
             dq_post = np.zeros(nv)
@@ -262,10 +284,11 @@ class WholeBodySolver:
                 n1 = identity - p1 @ a1x
                 a2s = a2 * s
                 a2n = a2s @ n1
-                x = x + n1 @ (_damped_pinv(a2n, lm) @ (e2 - a2s @ x))
+                # hand in the null space of level 1, regularised towards the posture step: as the
+                # damping vanishes near convergence this is the posture task in the hand's null space
                 post = n1 @ (dq_post * s)
-                post -= _damped_pinv(a2n, EXACT_DAMPING) @ (a2n @ post)
-                dq = s * (x + post)
+                x = x + post + n1 @ (_damped_pinv(a2n, lm) @ (e2 - a2s @ x - a2n @ post))
+                dq = s * x
                 violated = [
                     k
                     for k in near_rows

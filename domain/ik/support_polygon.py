@@ -6,7 +6,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-from scipy.spatial import ConvexHull
 
 from domain.robot import talos
 
@@ -19,7 +18,7 @@ class SupportPolygon:
 
     def __post_init__(self) -> None:
         v = np.array(self.vertices, dtype=float)
-        edges = np.roll(v, -1, axis=0) - v
+        edges = np.concatenate([v[1:], v[:1]]) - v
         normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1)
         normals /= np.linalg.norm(normals, axis=1, keepdims=True)
         offsets = (normals * v).sum(axis=1)
@@ -55,8 +54,27 @@ def sole_corners(sole: pin.SE3) -> np.ndarray:
     return (sole.rotation @ local.T).T + sole.translation
 
 
+def convex_hull_2d(points: np.ndarray) -> np.ndarray:
+    """Counter-clockwise convex hull (Andrew's monotone chain) of (n, 2) points, collinear points dropped."""
+    pts = sorted(map(tuple, np.asarray(points, dtype=float)))
+
+    def cross(o: tuple, a: tuple, b: tuple) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list[tuple] = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 1e-15:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 1e-15:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
 def support_polygon(soles: list[pin.SE3]) -> SupportPolygon:
     """Support polygon of flat soles: convex hull of all corners, projected on the ground."""
     points = np.concatenate([sole_corners(s)[:, :2] for s in soles])
-    hull = ConvexHull(points)
-    return SupportPolygon(vertices=points[hull.vertices].copy())
+    return SupportPolygon(vertices=convex_hull_2d(points))

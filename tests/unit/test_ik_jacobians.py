@@ -135,3 +135,22 @@ def test_distance_jacobian_matches_finite_differences(pair_index: int) -> None:
         dv[i] = 1e-4
         cols.append((dist(pin.integrate(ik.model, q, dv)) - dist(pin.integrate(ik.model, q, -dv)))[0] / 2e-4)
     np.testing.assert_allclose(analytic, np.array(cols), atol=2e-3)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_solver_distance_rows_match_the_reference_jacobian(seed: int) -> None:
+    from domain.ik.solver import WholeBodySolver
+
+    ik = load_ik_model()
+    s = WholeBodySolver(ik)
+    s.set_pairs(60)
+    q = random_q(seed)
+    s.update(q, with_distances=True)
+    for k in range(60):
+        res = s.gdata.distanceResults[k]
+        a, b = ik.pairs[k]
+        j1, j2 = ik.collision.geometryObjects[a].parentJoint, ik.collision.geometryObjects[b].parentJoint
+        ref = distance_jacobian(
+            ik.model, s.data, j1, j2, res.getNearestPoint1(), res.getNearestPoint2(), res.normal
+        )
+        np.testing.assert_allclose(s.distance_row(k), ref, atol=1e-12)
