@@ -3,7 +3,8 @@
 Runs in one process, side by side: the collaborative planner with the environment-plane approximation
 (optimistic, Alg. 6) and without it (lazy, Alg. 5), and the separative baseline (whole-cloud region
 growing, or Open3D planar patches, then planning on the planes), on synthetic flat, stairs and hills
-clouds with goals about 3 m away; then a sweep over the quantisation step; then the cloud-size scaling
+clouds with goals about 3 m away, and on clouds sensed by the sim's rolling laser in its stairs and hills
+scenes (through the heightmap); then a sweep over the quantisation step; then the cloud-size scaling
 of both approaches; then heightmap pipeline timings. One JSON object per line on stdout.
 
     .venv/bin/python bench/footstep.py [--repeat N] [--quick]
@@ -17,6 +18,7 @@ import statistics
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +32,15 @@ from domain.footstep.plane_perceiver import PlanePerceiver  # noqa: E402
 from domain.footstep.planner import plan  # noqa: E402
 from domain.footstep.request import PlanRequest, PlanResult, Pose2D  # noqa: E402
 from domain.footstep.segmentation import planar_patches, region_growing  # noqa: E402
-from domain.heightmap import GridSpec, build, fill_holes, integrate, match_scans, planar_transform, virtual_scan  # noqa: E402
+from domain.heightmap import (  # noqa: E402
+    GridSpec,
+    build,
+    fill_holes,
+    integrate,
+    match_scans,
+    planar_transform,
+    virtual_scan,
+)
 
 TERRAINS: dict[str, Callable[[], terrain.Terrain]] = {
     "flat": lambda: terrain.flat(length=4.5, width=2.5),
@@ -38,6 +48,21 @@ TERRAINS: dict[str, Callable[[], terrain.Terrain]] = {
     "hills": lambda: terrain.hills(length=4.5, width=2.5, amplitude=0.08),
 }
 GOALS: dict[str, tuple[float, float, float]] = {"straight": (3.0, 0.0, 0.0), "turn": (2.8, 0.8, 0.6)}
+SWEEP_TERRAINS: dict[str, Callable[[], terrain.Terrain]] = {
+    **TERRAINS,
+    **{f"cluttered{seed}": (lambda seed=seed: terrain.cluttered(seed=seed)) for seed in (0, 2, 5, 6)},
+}
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A cloud sensed in the simulator, as the planner sees it (ground frame of the standing robot)."""
+
+    name: str
+    points: np.ndarray
+    start: tuple[float, float, float]
+    t_heightmap: float
+    raw_points: int
 
 
 def emit(**row: object) -> None:
@@ -49,11 +74,11 @@ def path_length(r: PlanResult) -> float:
     return float(sum(np.linalg.norm(b - a) for a, b in zip(pts, pts[1:], strict=False)))
 
 
-def collaborative(t: terrain.Terrain, goal: tuple[float, float, float], params: PlannerParams) -> dict:
+def collaborative(t: terrain.Terrain | Scene, goal: tuple[float, float, float], params: PlannerParams) -> dict:
     c0 = time.perf_counter()
     per = LocalPerceiver(t.points, params)
     t_index = time.perf_counter() - c0
-    r = plan(PlanRequest.standing(Pose2D(*t.start), Pose2D(*goal), params), per)
+    r = plan(PlanRequest.standing(Pose2D(*t.start), Pose2D(*goal), params, start_z=0.0), per)
     s = r.stats
     return dict(status=r.status.value, steps=len(r.steps), t_total=t_index + s.t_total,
                 t_P=t_index + s.t_perception, t_M=s.t_planning, t_index=t_index, t_search=s.t_total,
@@ -62,12 +87,13 @@ def collaborative(t: terrain.Terrain, goal: tuple[float, float, float], params: 
                 path_m=path_length(r), reason=r.reason)
 
 
-def separative(t: terrain.Terrain, goal: tuple[float, float, float], params: PlannerParams, segmenter: str) -> dict:
+def separative(t: terrain.Terrain | Scene, goal: tuple[float, float, float], params: PlannerParams,
+               segmenter: str) -> dict:
     seg = region_growing(t.points) if segmenter == "region_growing" else planar_patches(t.points)
     c0 = time.perf_counter()
     per = PlanePerceiver(seg, params)
     t_index = time.perf_counter() - c0
-    r = plan(PlanRequest.standing(Pose2D(*t.start), Pose2D(*goal), params), per)
+    r = plan(PlanRequest.standing(Pose2D(*t.start), Pose2D(*goal), params, start_z=0.0), per)
     s = r.stats
     t_model = seg.t_normals + seg.t_segment
     return dict(status=r.status.value, steps=len(r.steps), t_total=t_model + t_index + s.t_total,
@@ -87,37 +113,92 @@ def median_rows(fn: Callable[[], dict], repeat: int) -> dict:
     return out
 
 
-def tables(repeat: int, approaches: list[str]) -> None:
+APPROACHES = ["collaborative/plane", "collaborative/no_plane", "separative/region_growing",
+              "separative/planar_patches"]
+
+
+def compare(env: str, t: terrain.Terrain | Scene, gname: str, goal: tuple[float, float, float], repeat: int,
+            **extra: object) -> None:
+    """One row per approach on one cloud and goal; separative rows say how many times slower they are."""
+    best_collab = None
+    for approach in APPROACHES:
+        if approach.startswith("collaborative"):
+            mode = PerceptionMode.OPTIMISTIC if approach == "collaborative/plane" else PerceptionMode.LAZY
+            params = PlannerParams(mode=mode, time_budget=5.0)
+            row = median_rows(lambda params=params: collaborative(t, goal, params), repeat)
+            if row["status"] == "reached" and (best_collab is None or row["t_total"] < best_collab):
+                best_collab = row["t_total"]
+        else:
+            params = PlannerParams(time_budget=5.0)
+            seg = approach.split("/")[1]
+            row = median_rows(lambda params=params, seg=seg: separative(t, goal, params, seg), max(1, repeat // 2))
+            if best_collab:
+                row["x_slower_than_collaborative"] = round(row["t_total"] / best_collab, 1)
+        emit(table="4.1/4.3", env=env, goal=gname, goal_pose=goal, points=len(t.points), approach=approach,
+             **extra, **row)
+
+
+def tables(repeat: int) -> None:
     for env, make in TERRAINS.items():
         t = make()
         for gname, goal in GOALS.items():
-            best_collab = None
-            for approach in approaches:
-                if approach.startswith("collaborative"):
-                    mode = PerceptionMode.OPTIMISTIC if approach == "collaborative/plane" else PerceptionMode.LAZY
-                    params = PlannerParams(mode=mode, time_budget=5.0)
-                    row = median_rows(lambda params=params: collaborative(t, goal, params), repeat)
-                    if best_collab is None or row["t_total"] < best_collab:
-                        best_collab = row["t_total"]
-                else:
-                    params = PlannerParams(time_budget=5.0)
-                    seg = approach.split("/")[1]
-                    row = median_rows(lambda params=params, seg=seg: separative(t, goal, params, seg),
-                                      max(1, repeat // 2))
-                    if best_collab:
-                        row["x_slower_than_collaborative"] = round(row["t_total"] / best_collab, 1)
-                emit(table="4.1/4.3", env=env, goal=gname, goal_pose=goal, points=len(t.points), approach=approach,
-                     **row)
+            compare(env, t, gname, goal, repeat)
+
+
+def sensed(repeat: int) -> None:
+    """Clouds sensed by the sim's rolling laser (half a turn, robot standing), through the heightmap."""
+    try:
+        scenes = {"sim_stairs": ("stairs", (2.3, 0.0, 0.0)), "sim_hills": ("hills", (3.0, 0.0, 0.0))}
+        for env, (scene, goal) in scenes.items():
+            sc = sensed_scene(scene)
+            emit(table="sensed", env=env, raw_points=sc.raw_points, heightmap_points=len(sc.points),
+                 t_heightmap=round(sc.t_heightmap, 5))
+            compare(env, sc, "straight", goal, repeat, t_heightmap=round(sc.t_heightmap, 5))
+    except ImportError as e:  # the sim is optional for this benchmark
+        emit(table="sensed", skipped=f"sim not importable: {e}")
+
+
+def sensed_scene(scene: str, spin_rate: float = 1.0) -> Scene:
+    """Run the sim standing with the laser on for half a turn; place the cloud in the ground frame of the
+    feet by leg kinematics and the IMU (no ground truth), crop, and build the filled heightmap (n = 2)."""
+    import pinocchio as pin
+
+    from domain.robot import talos
+    from domain.robot.model import load_talos
+    from sim.sensors.laser import assemble
+    from sim.world.world import SimWorld
+
+    w = SimWorld(scene=scene, seed=0, laser_on=True)
+    w.set_laser_rate(spin_rate)
+    w.run(w.laser_config.half_turn_s + 0.05)
+    pts, _ = assemble(w.laser())
+    pr = w.proprio()
+    rm = load_talos()
+    m, d = rm.model, rm.model.createData()
+    q = rm.neutral()
+    for name, v in zip(talos.ACTUATED_JOINTS, pr.q, strict=True):
+        q[rm.q_index(name)] = v
+    q[3:7] = pr.imu_orientation  # (x, y, z, w), world frame; yaw of the start pose is 0
+    pin.framesForwardKinematics(m, d, q)
+    mid = sum(d.oMf[m.getFrameId(talos.SOLE_FRAMES[s])].translation for s in ("left", "right")) / 2
+    base = d.oMf[m.getFrameId(talos.BASE_FRAME)].homogeneous
+    cloud = pts.astype(float) @ base[:3, :3].T + (base[:3, 3] - mid)
+    c = time.perf_counter()
+    roi = cloud[(cloud[:, 0] > -0.6) & (cloud[:, 0] < 4.5) & (np.abs(cloud[:, 1]) < 2.0)]
+    hm = fill_holes(build(roi, GridSpec(-0.6, -2.0, 0.02, 255, 200)), 2)
+    points = hm.to_points()
+    return Scene(f"sim_{scene}", points, (0.0, 0.0, 0.0), time.perf_counter() - c, len(roi))
 
 
 def sweep(repeat: int) -> None:
-    for env, make in TERRAINS.items():
+    for env, make in SWEEP_TERRAINS.items():
         t = make()
-        for gname, goal in GOALS.items():
+        goals = GOALS if not env.startswith("cluttered") else {"straight": t.goal}
+        for gname, goal in goals.items():
             for dxy in (0.02, 0.04, 0.08, 0.12):
                 for dth in (0.1, 0.2, 0.3):
                     params = PlannerParams(dx=dxy, dy=dxy, dtheta=dth, time_budget=2.0)
-                    row = median_rows(lambda params=params: collaborative(t, goal, params), repeat)
+                    row = median_rows(lambda params=params, t=t, goal=goal: collaborative(t, goal, params), repeat)
                     emit(table="quantisation_sweep", env=env, goal=gname, dx=dxy, dtheta=dth,
                          **{k: row[k] for k in ("status", "steps", "path_m", "t_total", "t_P", "t_M", "open", "closed",
                                                 "repeat")})
@@ -129,8 +210,8 @@ def scaling(repeat: int) -> None:
         t = terrain.stairs(n_steps=5, riser=0.13, tread=0.28, run_up=0.8, landing=1.2, width=width, spacing=spacing)
         goal = GOALS["straight"]
         params = PlannerParams(time_budget=5.0)
-        col = median_rows(lambda params=params, t=t: collaborative(t, goal, params), repeat)
-        sep = median_rows(lambda params=params, t=t: separative(t, goal, params, "region_growing"), 1)
+        col = median_rows(lambda params=params, t=t, goal=goal: collaborative(t, goal, params), repeat)
+        sep = median_rows(lambda params=params, t=t, goal=goal: separative(t, goal, params, "region_growing"), 1)
         emit(table="cloud_scaling", env="stairs", spacing=spacing, width=width, points=len(t.points),
              collaborative_t_total=col["t_total"], collaborative_status=col["status"],
              separative_t_total=sep["t_total"], separative_status=sep["status"],
@@ -170,9 +251,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--quick", action="store_true", help="tables only, fewer repeats")
     args = ap.parse_args()
-    approaches = ["collaborative/plane", "collaborative/no_plane", "separative/region_growing",
-                  "separative/planar_patches"]
-    tables(args.repeat, approaches)
+    tables(args.repeat)
+    sensed(args.repeat)
     if args.quick:
         return
     sweep(max(1, args.repeat // 2))
