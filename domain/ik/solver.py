@@ -78,6 +78,10 @@ EXACT_DAMPING = 1e-10
 """Regularisation of the hard levels' pseudo-inverse (keeps it defined when rows are dependent)."""
 
 
+def _norm(v: np.ndarray) -> float:
+    return math.sqrt(float(v @ v))
+
+
 def _damped_pinv(a: np.ndarray, damping2: float) -> np.ndarray:
     """A^T (A A^T + damping2 I)^-1."""
     gram = a @ a.T
@@ -156,7 +160,11 @@ class WholeBodySolver:
                 continue
             jac, origin = self._joint_jacobian(joint)
             # n . (J_v - [r]x J_w) = n . J_v + (r x n) . J_w   since n.(w x r) = w.(r x n)
-            row += sign * (n @ jac[:3] + np.cross(point - origin, n) @ jac[3:])
+            r = point - origin
+            r_x_n = np.array(
+                [r[1] * n[2] - r[2] * n[1], r[2] * n[0] - r[0] * n[2], r[0] * n[1] - r[1] * n[0]]
+            )
+            row += sign * (n @ jac[:3] + r_x_n @ jac[3:])
         return row
 
     def evaluate(
@@ -164,15 +172,15 @@ class WholeBodySolver:
     ) -> Evaluation:
         """Residuals at q; assumes `update(q, ...)` was just called and gave `distances`."""
         m = self.data.oMf[hand]
-        pos = float(np.linalg.norm(target.translation - m.translation))
-        rot = float(np.linalg.norm(pin.log3(m.rotation.T @ target.rotation)))
+        pos = _norm(target.translation - m.translation)
+        rot = _norm(pin.log3(m.rotation.T @ target.rotation))
         feet = 0.0
         for fid, sole in zip(cons.sole_frames, cons.sole_targets, strict=True):
             s = self.data.oMf[fid]
             feet = max(
                 feet,
-                float(np.linalg.norm(s.translation - sole.translation)),
-                float(np.linalg.norm(pin.log3(s.rotation.T @ sole.rotation))),
+                _norm(s.translation - sole.translation),
+                _norm(pin.log3(s.rotation.T @ sole.rotation)),
             )
         margin = cons.polygon.signed_distance(self.data.com[0][:2])
         if distances.size:
