@@ -66,3 +66,51 @@ class Disturbance:
     def __post_init__(self) -> None:
         if not self.kind:
             raise InvalidValue("Disturbance.kind must not be empty")
+
+
+@message("TaskPlan")
+@dataclass(frozen=True)
+class TaskPlan:
+    """The task controller's current plan for a goal, and why it was made (first plan or a replan cause)."""
+
+    stamp: Stamp
+    goal_id: str
+    actions: tuple[str, ...]
+    cause: str = ""
+    planning_time_s: float = 0.0
+
+
+@message("ActionCommand")
+@dataclass(frozen=True)
+class ActionCommand:
+    """Execute one symbolic action, e.g. name="reach_grasp", args=("larm", "plastic_bottle", "table").
+    seq numbers commands so that late answers to old ones are recognised."""
+
+    stamp: Stamp
+    seq: int
+    name: str
+    args: tuple[str, ...]
+
+
+ACTION_STATES = ("accepted", "running", "succeeded", "failed", "stopped")
+
+
+@message("ActionStatus")
+@dataclass(frozen=True)
+class ActionStatus:
+    """The executor's report on the action with sequence number `seq`: state, progress [0-1],
+    a readable detail, and the perception/planning/execution time spent so far [s]."""
+
+    stamp: Stamp
+    seq: int
+    name: str
+    state: str
+    progress: float = 0.0
+    detail: str = ""
+    t_perception_s: float = 0.0
+    t_planning_s: float = 0.0
+    t_execution_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.state not in ACTION_STATES:
+            raise InvalidValue(f"ActionStatus.state {self.state!r} is not one of {ACTION_STATES}")
