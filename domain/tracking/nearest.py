@@ -122,21 +122,33 @@ class VoxelNearest:
     def query_soa(
         self, x: NDArray[np.float32], y: NDArray[np.float32], z: NDArray[np.float32]
     ) -> tuple[NDArray[np.float32], NDArray[np.int64]]:
-        """Squared distances and indices for coordinate arrays (any equal shape), float32 math."""
+        """Squared distances and indices for coordinate arrays (any equal shape), float32 math.
+
+        Meant for queries inside the grid box; a query outside it still gets the exact distance
+        to some real point (never a nearer one than the true nearest), so it can only lose weight.
+        """
         if len(self._points) == 0:
             return EmptyNearest().query_soa(x, y, z)
         s = self._shape
         inv = np.float32(1.0 / self.cell)
         lin = None
         for axis, c in enumerate((x, y, z)):
-            i = ((c - self._lo[axis]) * inv).astype(np.int32)
-            np.clip(i, 0, s[axis] - 1, out=i)
-            lin = i if lin is None else lin * np.int32(s[axis]) + i
+            f = c - self._lo[axis]
+            f *= inv
+            i = f.astype(np.int32)
+            if lin is None:
+                lin = i
+            else:
+                lin *= np.int32(s[axis])
+                lin += i
+        size = len(self._nearest)
+        if lin.min() < 0 or lin.max() >= size:
+            np.clip(lin, 0, size - 1, out=lin)
         idx = self._nearest[lin]
-        dx = x - self._px[idx]
-        dy = y - self._py[idx]
-        dz = z - self._pz[idx]
-        d2 = dx * dx
-        d2 += dy * dy
-        d2 += dz * dz
+        d2 = x - self._px[idx]
+        d2 *= d2
+        for c, p in ((y, self._py), (z, self._pz)):
+            d = c - p[idx]
+            d *= d
+            d2 += d
         return d2, idx

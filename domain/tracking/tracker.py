@@ -280,26 +280,38 @@ class ObjectTracker:
         """
         p = self._params
         m = len(states)
-        rt = [np.ascontiguousarray(rot[:, a, :].T, dtype=np.float32) for a in range(3)]
-        tt = [states[:, a].astype(np.float32) for a in range(3)]
+        rr = rot.astype(np.float32)
+        tt = states[:, :3].astype(np.float32)
         thr2 = np.float32(p.thr_e * p.thr_e)
         alpha, beta = np.float32(p.alpha), np.float32(p.beta)
-        has_roi = len(roi_hsv) > 0
+        use_colour = beta > 0.0 and len(roi_hsv) > 0
+        roi_c = [np.ascontiguousarray(roi_hsv[:, c]) for c in range(3)] if use_colour else []
 
         def chunk(lo: int, hi: int) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
             ref = self._ref[lo:hi]
-            x, y, z = (ref @ rt[a] + tt[a] for a in range(3))
-            d2, nn = index.query_soa(x, y, z)
+            coords = []
+            for a in range(3):
+                c = np.multiply.outer(ref[:, 0], rr[:, a, 0])
+                c += np.multiply.outer(ref[:, 1], rr[:, a, 1])
+                c += np.multiply.outer(ref[:, 2], rr[:, a, 2])
+                c += tt[:, a]
+                coords.append(c)
+            d2, nn = index.query_soa(*coords)
             inl = d2 <= thr2
-            lj = 1.0 / (1.0 + alpha * np.where(inl, d2, np.float32(0.0)))
-            if beta > 0.0 and has_roi:
-                sens = roi_hsv[np.maximum(nn, 0)]
-                rh = self._ref_hsv[lo:hi, None, :]
-                dc = (sens[..., 0] - rh[..., 0]) ** 2
-                dc += (sens[..., 1] - rh[..., 1]) ** 2
-                dc += (sens[..., 2] - rh[..., 2]) ** 2
-                lj = lj / (1.0 + beta * dc)
-            lj = np.where(inl, lj, np.float32(0.0))
+            den = d2 * alpha
+            den += np.float32(1.0)
+            if use_colour:
+                nn0 = np.maximum(nn, 0)
+                dc = None
+                for ch in range(3):
+                    diff = roi_c[ch][nn0]
+                    diff -= self._ref_hsv[lo:hi, ch, None]
+                    diff *= diff
+                    dc = diff if dc is None else dc + diff
+                dc *= beta
+                dc += np.float32(1.0)
+                den *= dc
+            lj = np.divide(inl, den, dtype=np.float32)
             return lj.sum(axis=0, dtype=np.float64), inl.sum(axis=0)
 
         k = len(self._ref)

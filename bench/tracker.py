@@ -1,0 +1,180 @@
+"""Benchmark of the 6-DoF point-cloud tracker (thesis Table 5.3, Figs. 5.25-5.27, eq. 7.14-7.15).
+
+One process, side by side, on synthetic rendered sequences with ground truth (12,288-point
+frames from a head camera about 1 m away; domain/tracking/synthetic.py):
+
+  nn        nearest-neighbour backend: voxel grid + distance transform vs scipy cKDTree
+  particles per-frame time and error vs particle count 100..2000 (KLD off, as thesis 5.7.3)
+  d_voxel   per-frame time and error vs reference voxel size 0.005..0.03 m
+  threads   1 vs 2 worker threads
+  accuracy  6-DoF RMS error per object (bottle, box, door handle), defaults and fixed 500
+  stable    compute time per frame in Stable vs Tracking (change detection on)
+  models    fitted time and error models of d_voxel and of the particle count (eq. 7.14-7.15)
+
+    .venv/bin/python bench/tracker.py [--quick]
+
+One JSON object per line on stdout. Timings are wall-clock medians on a shared machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import curve_fit
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from domain.tracking import ObjectTracker, TrackerParams, TrackState, reference_from_shapes  # noqa: E402
+from domain.tracking.rotation import euler_to_matrix, rotation_angle_between, wrap_angle  # noqa: E402
+from domain.tracking.synthetic import SEQUENCES, Sequence  # noqa: E402
+
+ALPHA_Q = 30.0  # eq. 7.15
+
+
+def emit(row: dict) -> None:
+    print(json.dumps(row), flush=True)
+
+
+def run(seq: Sequence, params: TrackerParams, seed: int = 2) -> dict:
+    ref = reference_from_shapes(seq.obj.shapes, 0.004, seq.name)
+    tr = ObjectTracker(ref, seq.frames[0].truth_pose, params, np.random.default_rng(seed))
+    err, rot, times, states, parts = [], [], [], [], []
+    for f in seq.frames:
+        e = tr.update(f.xyz, f.rgb, f.stamp)
+        d = e.pose - f.truth_pose
+        d[3:] = wrap_angle(d[3:])
+        err.append(d)
+        rot.append(float(rotation_angle_between(euler_to_matrix(e.pose[3:]), f.truth[:3, :3])))
+        times.append(e.compute_time)
+        states.append(e.state)
+        parts.append(e.particles)
+    tr.close()
+    err_a = np.array(err)
+    times_a = np.array(times)
+    tracking = np.array([s is TrackState.TRACKING for s in states])
+    stable = np.array([s is TrackState.STABLE for s in states])
+    rms = np.sqrt(np.mean(err_a**2, axis=0))
+    t_track = times_a[tracking] if tracking.any() else times_a
+    return {
+        "ref_points": tr.reference_points,
+        "frame_points": int(np.mean([len(f.xyz) for f in seq.frames])),
+        "frames": len(seq.frames),
+        "ms_median": round(float(np.median(t_track)) * 1e3, 2),
+        "ms_mean": round(float(np.mean(t_track)) * 1e3, 2),
+        "fps": round(1.0 / float(np.median(t_track)), 1),
+        "particles_mean": round(float(np.mean([p for p in parts if p])), 1),
+        "rms_t_mm": round(float(np.sqrt(np.mean(np.sum(err_a[:, :3] ** 2, axis=1)))) * 1e3, 2),
+        "rms_rot_deg": round(float(np.degrees(np.sqrt(np.mean(np.square(rot))))), 2),
+        "max_t_mm": round(float(np.max(np.linalg.norm(err_a[:, :3], axis=1))) * 1e3, 2),
+        "rms_xyz_mm": [round(float(v) * 1e3, 2) for v in rms[:3]],
+        "rms_rpy_deg": [round(float(np.degrees(v)), 2) for v in rms[3:]],
+        "stable_share": round(float(stable.mean()), 3),
+        "ms_stable_median": round(float(np.median(times_a[stable])) * 1e3, 3) if stable.any() else None,
+        "lost_frames": int(sum(s is TrackState.LOST for s in states)),
+    }
+
+
+def voxel_for_points(seq: Sequence, target: int) -> float:
+    """The d_voxel (0.1 mm grid) whose downsampled full-surface reference is closest to target points."""
+    ref = reference_from_shapes(seq.obj.shapes, 0.004, seq.name)
+    from domain.tracking.voxel import voxel_downsample
+
+    best = min(
+        (abs(len(voxel_downsample(ref.points, ref.colours, d)[0]) - target), d)
+        for d in np.arange(0.008, 0.03, 0.0005)
+    )
+    return round(float(best[1]), 4)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="short sequences, fewer variants")
+    args = ap.parse_args()
+    seqs = {name: make(np.random.default_rng(11)) for name, make in SEQUENCES.items()}
+    if args.quick:
+        seqs = {k: Sequence(s.name, s.obj, s.frames[:60], s.moving[:60]) for k, s in seqs.items()}
+    bottle = seqs["bottle"]
+    d200 = voxel_for_points(bottle, 200)
+    fixed = dict(kld=False, change_detection=False)
+    emit({"bench": "tracker", "sequences": {k: len(s.frames) for k, s in seqs.items()},
+          "d_voxel_for_200_points": d200, "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())})
+
+    for method in ("voxel", "kdtree"):
+        for threads in (1, 2):
+            r = run(bottle, TrackerParams(max_particles=500, d_voxel=d200, nn_method=method, threads=threads, **fixed))
+            emit({"row": "nn", "object": "bottle", "nn_method": method, "threads": threads, "particles": 500, **r})
+
+    particle_counts = (100, 250, 500, 1000, 2000) if not args.quick else (100, 500, 2000)
+    t_of_n = []
+    for n in particle_counts:
+        r = run(bottle, TrackerParams(max_particles=n, min_particles=min(n, 200), d_voxel=d200, **fixed))
+        t_of_n.append((n, r["ms_median"] / 1e3))
+        emit({"row": "particles", "object": "bottle", "particles": n, "d_voxel": d200, "threads": 1, **r})
+
+    voxels = (0.005, 0.0075, 0.01, 0.015, 0.02, 0.025, 0.03) if not args.quick else (0.005, 0.01, 0.02, 0.03)
+    fit_rows = []
+    for d in voxels:
+        r = run(bottle, TrackerParams(max_particles=500, d_voxel=d, **fixed))
+        fit_rows.append((d, r["ms_median"] / 1e3, r["rms_t_mm"] / 1e3, np.radians(r["rms_rot_deg"])))
+        emit({"row": "d_voxel", "object": "bottle", "particles": 500, "d_voxel": d, "threads": 1, **r})
+
+    for threads in (1, 2):
+        r = run(bottle, TrackerParams(max_particles=2000, min_particles=200, d_voxel=0.01, threads=threads, **fixed))
+        emit({"row": "threads", "object": "bottle", "particles": 2000, "d_voxel": 0.01, "threads": threads, **r})
+
+    for name, seq in seqs.items():
+        dv = voxel_for_points(seq, 200)
+        for label, params in (
+            ("defaults", TrackerParams()),
+            ("fixed500_ref200", TrackerParams(max_particles=500, d_voxel=dv, **fixed)),
+        ):
+            r = run(seq, params)
+            emit({"row": "accuracy", "object": name, "variant": label, "d_voxel": params.d_voxel,
+                  "yaw_observable": seq.yaw_observable, **r})
+
+    for name, seq in seqs.items():
+        r_on = run(seq, TrackerParams(max_particles=500, d_voxel=d200, kld=False))
+        emit({"row": "stable", "object": name, "particles": 500, "change_detection": True, **r_on})
+
+    # fitted models (thesis Fig. 5.25 forms) and the quality-time table of eq. 7.14-7.15
+    d = np.array([r[0] for r in fit_rows])
+    t = np.array([r[1] for r in fit_rows])
+    et = np.array([r[2] for r in fit_rows])
+    er = np.array([r[3] for r in fit_rows])
+    try:
+        (a, b, c), _ = curve_fit(lambda x, a, b, c: a * np.exp(-b * x) + c, d, t, p0=(t.max(), 100.0, t.min()), maxfev=20000)
+    except RuntimeError:
+        a, b, c = float("nan"), float("nan"), float("nan")
+    pt = np.polyfit(d, et, 2)
+    pr = np.polyfit(d, er, 2)
+    n = np.array([x[0] for x in t_of_n], float)
+    tn = np.array([x[1] for x in t_of_n])
+    kn, t0 = np.polyfit(n, tn, 1)
+    dd = np.linspace(d.min(), d.max(), 6)
+    err = np.polyval(pt, dd) * np.polyval(pr, dd)  # eq. 7.14 [m rad]
+    # alpha = 30 (thesis) with err in m*rad gives q ~ 1 everywhere; alpha_norm rescales it so the
+    # largest modelled err gets q = 0.5, which keeps the table's shape informative
+    alpha_norm = 1.0 / float(np.max(err)) ** 2
+    table = [
+        {"d_voxel": round(float(x), 4), "t_s": round(float(a * np.exp(-b * x) + c), 5),
+         "err_m_rad": float(e), "q_alpha30": round(float(1.0 / (1.0 + ALPHA_Q * e * e)), 6),
+         "q_alpha_norm": round(float(1.0 / (1.0 + alpha_norm * e * e)), 4)}
+        for x, e in zip(dd, err, strict=True)
+    ]
+    emit({
+        "row": "models",
+        "t_of_d_voxel": {"form": "a*exp(-b*d)+c [s]", "a": a, "b": b, "c": c},
+        "err_t_of_d_voxel": {"form": "p2*d^2+p1*d+p0 [m]", "p": [float(v) for v in pt]},
+        "err_r_of_d_voxel": {"form": "p2*d^2+p1*d+p0 [rad]", "p": [float(v) for v in pr]},
+        "t_of_particles": {"form": "t0+k*N [s] (d_voxel for 200 points)", "t0": float(t0), "k": float(kn)},
+        "q_table_eq_7_15": {"alpha": ALPHA_Q, "alpha_norm": alpha_norm, "rows": table},
+    })
+
+
+if __name__ == "__main__":
+    main()
