@@ -16,28 +16,50 @@ from bus.codec import ALLOWED_DTYPES, decode, encode
 from bus.errors import CodecError
 from domain.messages import (
     MESSAGE_TYPES,
+    ActionCommand,
+    ActionStatus,
     ActorHealth,
+    ArmMotionPlan,
+    ArmMotionRequest,
+    CommandAck,
     Disturbance,
+    DisturbanceAck,
     EchoReply,
     EchoRequest,
     ErrorReply,
+    FootstepPlan,
+    FootstepPlanRequest,
     Goal,
+    GripperCommand,
     Imu,
     JointState,
+    JointTrajectoryCommand,
+    LandedStep,
+    ObjectPose,
     ParamState,
     ParamUpdate,
     PointCloud,
     Pose,
     PoseStamped,
+    RobotHealth,
+    SimTruth,
     Stamp,
     StatusRequest,
+    StepTarget,
+    StopCommand,
     SupervisedActor,
     SupervisorStatus,
+    SymbolState,
+    TaskPlan,
     TaskStatus,
     Tick,
+    TrackRequest,
+    WalkCommand,
+    WalkPhase,
     Wrench,
 )
-from domain.messages.task import TASK_STATES
+from domain.messages.perception import TRACK_STATES
+from domain.messages.task import ACTION_STATES, TASK_STATES
 
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64, min_value=-1e9, max_value=1e9)
 text = st.text(max_size=40)
@@ -106,6 +128,79 @@ STRATEGIES: dict[type, st.SearchStrategy] = {
                           rejected=st.dictionaries(names, text, max_size=3)),
     StatusRequest: st.builds(StatusRequest, stamp=stamps, requester=text),
 }
+def mat(rows: int, cols: int) -> st.SearchStrategy[np.ndarray]:
+    return hnp.arrays(np.float64, (rows, cols), elements=finite)
+
+
+@st.composite
+def trajectories(draw: st.DrawFn) -> JointTrajectoryCommand:
+    joint_names = draw(st.lists(names, unique=True, min_size=1, max_size=4))
+    k = draw(st.integers(1, 4))
+    return JointTrajectoryCommand(draw(stamps), draw(names), tuple(joint_names), draw(vec(k)), draw(mat(k, len(joint_names))),
+                                  draw(st.floats(0.1, 10)))
+
+
+@st.composite
+def arm_plans(draw: st.DrawFn) -> ArmMotionPlan:
+    joint_names = draw(st.lists(names, unique=True, max_size=4))
+    k = draw(st.integers(0, 4))
+    return ArmMotionPlan(draw(stamps), draw(st.booleans()), draw(text), tuple(joint_names), draw(vec(k)),
+                         draw(mat(k, len(joint_names))), draw(finite), draw(finite), draw(finite), draw(st.integers(0, 100)),
+                         draw(finite), draw(finite), draw(finite))
+
+
+@st.composite
+def symbol_states(draw: st.DrawFn) -> SymbolState:
+    atoms = draw(st.lists(names.map(lambda n: f"({n} x)"), unique=True, max_size=6))
+    n = len(atoms)
+    values = draw(hnp.arrays(np.bool_, (n,)))
+    return SymbolState(draw(stamps), tuple(atoms), values, draw(vec(n)), tuple(a for a in atoms if draw(st.booleans())))
+
+
+sides = st.sampled_from(["left", "right"])
+steps = st.builds(StepTarget, side=sides, pose=mat(4, 4), swing_height_m=st.one_of(st.none(), finite),
+                  duration_s=st.one_of(st.none(), finite))
+STRATEGIES.update({
+    JointTrajectoryCommand: trajectories(),
+    GripperCommand: st.builds(GripperCommand, stamp=stamps, command_id=names, side=sides, close=st.booleans()),
+    StopCommand: st.builds(StopCommand, stamp=stamps, reason=text),
+    StepTarget: steps,
+    WalkCommand: st.builds(WalkCommand, stamp=stamps, command_id=names, steps=st.lists(steps, max_size=3).map(tuple),
+                           step_duration_s=st.floats(0.1, 5), double_support_ratio=st.floats(0.05, 0.95),
+                           replace=st.booleans()),
+    CommandAck: st.builds(CommandAck, stamp=stamps, command_id=names, accepted=st.booleans(), detail=text,
+                          ends_at_s=st.one_of(st.none(), finite)),
+    WalkPhase: st.builds(WalkPhase, stamp=stamps, phase=st.sampled_from(["double", "single", "standing"]),
+                         step_index=st.integers(0, 100), support=names, time_s=finite, remaining_steps=st.integers(0, 50)),
+    LandedStep: st.builds(LandedStep, stamp=stamps, step_index=st.integers(0, 100), side=sides, planned=mat(4, 4),
+                          actual=mat(4, 4), tilt_rad=finite, height_error_m=finite),
+    RobotHealth: st.integers(0, 5).flatmap(lambda n: st.builds(
+        RobotHealth, stamp=stamps, names=st.lists(names, min_size=n, max_size=n, unique=True).map(tuple),
+        temperature_c=vec(n), encoder_difference_rad=vec(n), battery_v=finite)),
+    DisturbanceAck: st.builds(DisturbanceAck, stamp=stamps, kind=names, target=names, time_s=finite, until_s=finite,
+                              summary=text, args=st.dictionaries(names, json_values, max_size=3)),
+    SimTruth: st.builds(SimTruth, stamp=stamps, base=poses, objects=st.dictionaries(names, poses, max_size=3),
+                        contacts=st.lists(names, max_size=3).map(tuple)),
+    ObjectPose: st.builds(ObjectPose, stamp=stamps, name=names, frame=names, pose=poses, covariance=mat(6, 6),
+                          state=st.sampled_from(TRACK_STATES), particles=st.integers(0, 5000), compute_time_s=finite),
+    TrackRequest: st.builds(TrackRequest, stamp=stamps, name=names, start=st.booleans(),
+                            options=st.dictionaries(names, json_values, max_size=3)),
+    FootstepPlanRequest: st.builds(FootstepPlanRequest, stamp=stamps, start_left=vec(3), start_right=vec(3), goal=vec(3),
+                                   time_budget_s=finite, params=st.dictionaries(names, json_values, max_size=3)),
+    FootstepPlan: st.builds(FootstepPlan, stamp=stamps, status=names, reason=text, steps=st.lists(steps, max_size=3).map(tuple),
+                            stats=st.dictionaries(names, finite, max_size=4)),
+    ArmMotionRequest: st.builds(ArmMotionRequest, stamp=stamps, arm=sides, kind=names, target=poses, frame=names,
+                                params=st.dictionaries(names, json_values, max_size=3)),
+    ArmMotionPlan: arm_plans(),
+    SymbolState: symbol_states(),
+    TaskPlan: st.builds(TaskPlan, stamp=stamps, goal_id=names, actions=st.lists(text, max_size=4).map(tuple), cause=text,
+                        planning_time_s=finite),
+    ActionCommand: st.builds(ActionCommand, stamp=stamps, seq=st.integers(0, 10**6), name=names,
+                             args=st.lists(names, max_size=4).map(tuple)),
+    ActionStatus: st.builds(ActionStatus, stamp=stamps, seq=st.integers(0, 10**6), name=names,
+                            state=st.sampled_from(ACTION_STATES), progress=st.floats(0, 1), detail=text,
+                            t_perception_s=finite, t_planning_s=finite, t_execution_s=finite),
+})
 STRATEGIES[SupervisorStatus] = st.builds(
     SupervisorStatus, stamp=stamps, system=names, actors=st.lists(STRATEGIES[SupervisedActor], max_size=3).map(tuple)
 )
