@@ -108,6 +108,8 @@ class WalkingController:
         self._err_prev: np.ndarray | None = None
         self._err_rate = np.zeros(2)
         self._last_t: float | None = None
+        self._walk_steps: dict[int, list[Footstep]] = {}
+        self._plan_map: tuple[float, np.ndarray] = (0.0, np.zeros(2))
         self._q_prev: np.ndarray | None = None
         self._leg_idx = np.array([_J[j] for s in ("left", "right") for j in talos.LEG_JOINTS[s]])
         self.forces: dict[str, FootForce] = {}
@@ -115,6 +117,7 @@ class WalkingController:
         self.com_reference = np.zeros(3)
         self.timing = TickTiming(0.0, 0.0, 0.0)
         self.phase_log: list[PhaseEvent] = []
+        self.map_log: list[tuple[float, float, np.ndarray]] = []
 
     # ------------------------------------------------------------------ commands (any thread)
     def walk(self, footsteps: list[Footstep]) -> int:
@@ -249,10 +252,6 @@ class WalkingController:
 
     # ------------------------------------------------------------------ internals
     def _initialise(self, reading: ProprioReading) -> None:
-        if self.ft_sign is None:
-            fz = sum(float(reading.wrenches[f"{s}_ankle"][0][2]) for s in ("left", "right")
-                     if f"{s}_ankle" in reading.wrenches)
-            self.ft_sign = 1.0 if fz >= 0.0 else -1.0
         feet = self.odom.reset(reading.q, reading.imu_orientation, self.start_pose, self.ground_z)
         flat = {}
         for side, (pos, rot) in feet.items():
@@ -283,7 +282,8 @@ class WalkingController:
                 walk_id, steps = arg  # type: ignore[misc]
                 if self.standing:
                     self._schedule.params = self.params
-                self._schedule.replace_steps(t, steps, walk_id)
+                self._walk_steps = {walk_id: steps}
+                self._schedule.replace_steps(t, [self._to_plan(fs) for fs in steps], walk_id)
             elif kind == "stop":
                 self._schedule.stop(t)
             elif kind == "params":
@@ -301,7 +301,21 @@ class WalkingController:
                 side, value = arg  # type: ignore[misc]
                 self._posture[_J[talos.GRIPPER_JOINTS[side]]] = value
 
+    def _to_plan(self, fs: Footstep) -> Footstep:
+        """A footstep given in the odometry frame, expressed in the plan frame."""
+        theta, trans = self._plan_map
+        c, s = math.cos(theta), math.sin(theta)
+        p = np.array([[c, s], [-s, c]]) @ (fs.position[:2] - trans)
+        return Footstep(fs.side, np.array([p[0], p[1], fs.position[2]]),
+                        rotation_rpy(0.0, 0.0, -theta) @ fs.rotation, fs.swing_height_m, fs.duration_s)
+
     def _foot_forces(self, reading: ProprioReading) -> dict[str, FootForce]:
+        if self.ft_sign is None:  # learn the sensor's sign convention once the robot stands on it
+            fz = sum(float(reading.wrenches[f"{s}_ankle"][0][2]) for s in ("left", "right")
+                     if f"{s}_ankle" in reading.wrenches)
+            if abs(fz) < 0.5 * self._mass * GRAVITY:
+                return {s: FootForce(0.0, np.zeros(2), np.zeros(3)) for s in ("left", "right")}
+            self.ft_sign = 1.0 if fz > 0.0 else -1.0
         out = {}
         for side in ("left", "right"):
             wrench = reading.wrenches.get(f"{side}_ankle")
@@ -442,19 +456,51 @@ class WalkingController:
             return
         self._pending_landing = None
         pos, rot = self.odom.sole_pose(step.side)
-        n_act, n_plan = rot[:, 2], step.rotation[:, 2]
+        asked = self._walk_steps.get(phase.walk_id, [])
+        world_step = asked[phase.step_index] if phase.step_index < len(asked) else step
+        n_act, n_plan = rot[:, 2], world_step.rotation[:, 2]
         err = math.acos(max(-1.0, min(1.0, float(n_act @ n_plan))))
         landed = LandedStep(
             time_s=t, walk_id=phase.walk_id, step_index=phase.step_index, side=step.side,
-            planned_position=step.position.copy(), planned_rotation=step.rotation.copy(),
+            planned_position=world_step.position.copy(), planned_rotation=world_step.rotation.copy(),
             actual_position=pos, actual_rotation=rot, normal_error_rad=err,
             load_n=0.0 if ff is None else ff.load, cop=np.zeros(2) if ff is None else ff.cop.copy(),
         )
         with self._lock:
             self._landed.append(landed)
         if self.params.landing_correction and self._schedule is not None:
-            self._schedule.correct_foot(t, step.side, pos, yaw_of(rot))
+            self._reanchor(t, phase, pos, rot)
 
+    def _reanchor(self, t: float, phase: Phase, actual_pos: np.ndarray, actual_rot: np.ndarray) -> None:
+        """Update the plan-to-odometry map from a landed foot and re-plan the remaining steps of
+        the walk in the plan frame, so the robot reaches the footsteps where they were asked
+        (odometry frame) instead of accumulating every landing error. The feet on the ground
+        keep their targets: nothing jumps."""
+        steps = self._walk_steps.get(phase.walk_id)
+        step = phase.footstep
+        if steps is None or step is None:
+            return
+        g = self.params.landing_correction_gain
+        theta, trans = self._plan_map
+        planned_yaw = yaw_of(step.rotation) + theta
+        d_theta = math.remainder(yaw_of(actual_rot) - planned_yaw, 2 * math.pi)
+        theta_new = theta + g * float(np.clip(d_theta, -0.2, 0.2))
+        c, s = math.cos(theta_new), math.sin(theta_new)
+        rot = np.array([[c, -s], [s, c]])
+        full = actual_pos[:2] - rot @ step.position[:2]
+        trans_new = trans + g * np.clip(full - trans, -0.05, 0.05)
+        self._plan_map = (theta_new, trans_new)
+        self.map_log.append((t, theta_new, trans_new.copy()))
+        rest = steps[phase.step_index + 1:]
+        if not rest:
+            return
+        moved = []
+        for fs in rest:
+            p_plan = rot.T @ (fs.position[:2] - trans_new)
+            r_plan = rotation_rpy(0.0, 0.0, -theta_new) @ fs.rotation
+            moved.append(Footstep(fs.side, np.array([p_plan[0], p_plan[1], fs.position[2]]), r_plan,
+                                  fs.swing_height_m, fs.duration_s))
+        self._schedule.replace_steps(t, moved, phase.walk_id, first_index=phase.step_index + 1)
 
 def _mean_yaw(r1: np.ndarray, r2: np.ndarray) -> float:
     a, b = yaw_of(r1), yaw_of(r2)

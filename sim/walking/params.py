@@ -23,8 +23,10 @@ class WalkingParams:
     (CoM shift towards the measured ZMP error); servo_damping_s [s]: leg joint velocity damping
     emulated through the position targets, kd / kp (q_des -= ratio * (dq - dq_des));
     sag_compensation [-]: share of the static leg torques fed forward as tau / servo_kp_leg
-    [N m/rad] (the leg servos' stiffness); landing_correction: after each landing the foot is
-    re-planned where odometry found it, so later steps do not inherit its error.
+    [N m/rad] (the leg servos' stiffness); landing_correction: after each landing the stance
+    foot's target moves to where odometry found it, and the next swing of that foot lands on the
+    planned pose again, so landing errors do not accumulate (the heading fully, the position
+    scaled by landing_correction_gain [-]).
     """
 
     step_duration_s: float = 0.9
@@ -46,7 +48,8 @@ class WalkingParams:
     servo_damping_s: float = 0.01
     sag_compensation: float = 1.0
     servo_kp_leg: float = 3000.0
-    landing_correction: bool = False
+    landing_correction: bool = True
+    landing_correction_gain: float = 1.0
 
     def __post_init__(self) -> None:
         if not 0.3 <= self.step_duration_s <= 10.0:

@@ -11,12 +11,12 @@ the first step. Stops and new footstep lists rewrite the phases after a splice t
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from sim.errors import BadCommand
-from sim.walking.footstep import SIDES, Footstep, other_side, rotation_rpy, yaw_of
+from sim.walking.footstep import SIDES, Footstep, other_side
 from sim.walking.params import WalkingParams
 from sim.walking.swing import swing_pose
 
@@ -84,6 +84,7 @@ def build_phases(
     first_transfer_s: float,
     walk_id: int = 0,
     hold_s: float = 0.0,
+    first_index: int = 0,
 ) -> list[Phase]:
     """Phases of a walk starting at t0 [s] with both feet down at `feet` and the ZMP at zmp_start;
     hold_s [s] keeps the ZMP still first, so the preview sees the first move a horizon ahead."""
@@ -93,19 +94,19 @@ def build_phases(
     t = t0
     zmp = np.array(zmp_start, dtype=float)
     if hold_s > 0.0 and footsteps:
-        phases.append(Phase(DOUBLE, t, t + hold_s, -1, feet, zmp, zmp, walk_id=walk_id))
+        phases.append(Phase(DOUBLE, t, t + hold_s, first_index - 1, feet, zmp, zmp, walk_id=walk_id))
         t += hold_s
     if not footsteps:
         end = feet_middle(feet, off)
-        phases.append(Phase(DOUBLE, t, t + first_transfer_s, -1, feet, zmp, end, final=True, walk_id=walk_id))
+        phases.append(Phase(DOUBLE, t, t + first_transfer_s, first_index - 1, feet, zmp, end, final=True, walk_id=walk_id))
         t += first_transfer_s
-        phases.append(Phase(STANDING, t, math.inf, -1, feet, end, end, walk_id=walk_id))
+        phases.append(Phase(STANDING, t, math.inf, first_index - 1, feet, end, end, walk_id=walk_id))
         return phases
     first_support = zmp_point(feet[other_side(footsteps[0].side)], off)
-    phases.append(Phase(DOUBLE, t, t + first_transfer_s, -1, feet, zmp, first_support, walk_id=walk_id))
+    phases.append(Phase(DOUBLE, t, t + first_transfer_s, first_index - 1, feet, zmp, first_support, walk_id=walk_id))
     t += first_transfer_s
     for i, step in enumerate(footsteps):
-        index = i
+        index = first_index + i
         duration = step.duration_s if step.duration_s is not None else params.step_duration_s
         t_single = duration * (1.0 - params.double_support_ratio)
         t_double = duration * params.double_support_ratio
@@ -201,28 +202,6 @@ class Schedule:
             return 0.0
         return min(1.0, max(0.0, (t - phase.t_start) / phase.duration))
 
-    def correct_foot(self, t: float, side: str, position: np.ndarray, yaw: float) -> None:
-        """The `side` foot was found at `position` [m] (x, y used) with heading `yaw` [rad]: move it
-        there in every phase from the one containing t on (its planned height and tilt are
-        kept), so the following swings start from where the foot really is."""
-        i = self.index_at(t)
-        new = []
-        for k, ph in enumerate(self.phases):
-            if k < i or side not in ph.feet:
-                new.append(ph)
-                continue
-            p_old, r_old = ph.feet[side]
-            if ph.kind == SINGLE and ph.swing == side:
-                new.append(ph)  # it lifts off from here on: later phases hold its new target
-                break
-            tilt = rotation_rpy(0.0, 0.0, -yaw_of(r_old)) @ r_old
-            pose = (np.array([position[0], position[1], p_old[2]]), rotation_rpy(0.0, 0.0, yaw) @ tilt)
-            new.append(replace(ph, feet={**ph.feet, side: pose}))
-        else:
-            self._set(new)
-            return
-        self._set(new + self.phases[len(new):])
-
     def stop(self, t: float) -> float:
         """Stop at the next breakpoint: at once in double support, at the landing of the current
         swing in single support. Rewrites the later phases; returns the time [s] the stop takes
@@ -257,7 +236,7 @@ class Schedule:
         self._set(kept)
         return start
 
-    def replace_steps(self, t: float, footsteps: list[Footstep], walk_id: int) -> float:
+    def replace_steps(self, t: float, footsteps: list[Footstep], walk_id: int, first_index: int = 0) -> float:
         """Walk `footsteps` instead of the remaining steps, from the next breakpoint (at once in
         double support or standing, after the current swing lands otherwise). Returns the splice
         time [s]."""
@@ -280,10 +259,13 @@ class Schedule:
             if phase.t_start < t:
                 kept.append(_truncated(phase, t, zmp))
             remaining = phase.t_end - t if math.isfinite(phase.t_end) else math.inf
-            nominal = p.start_transfer_s if phase.kind == STANDING or phase.final else p.step_duration_s * p.double_support_ratio
-            first = max(min(remaining, nominal), p.step_duration_s * p.double_support_ratio)
+            if phase.kind == STANDING or phase.final:
+                first = max(min(remaining, p.start_transfer_s), p.step_duration_s * p.double_support_ratio)
+            else:  # mid-walk: keep the timing the pattern generator already previewed
+                first = max(remaining, 0.05)
             hold = p.start_hold_s if phase.kind == STANDING else 0.0
-        new = build_phases(start, feet, zmp, footsteps, p, first, walk_id=walk_id, hold_s=hold)
+        new = build_phases(start, feet, zmp, footsteps, p, first, walk_id=walk_id, hold_s=hold,
+                           first_index=first_index)
         self._set(kept + new)
         return start
 
