@@ -198,3 +198,14 @@ def test_plans_through_clutter_keep_the_invariants_whatever_the_outcome(seed, mo
     assert result.status in (PlanStatus.REACHED, PlanStatus.PARTIAL, PlanStatus.NO_PLAN)
     assert (result.status == PlanStatus.REACHED) == (result.reason == "")
     check_invariants(result, t, params)
+
+
+def test_an_island_is_explored_to_the_end_and_answered_no_plan() -> None:
+    rng = np.random.default_rng(0)
+    xy = rng.uniform([-0.35, -0.35], [0.35, 0.35], (3000, 2))
+    far = rng.uniform([2.5, -0.5], [3.5, 0.5], (3000, 2))
+    cloud = np.column_stack((np.concatenate([xy, far]), np.zeros(6000)))
+    params = PlannerParams(dx=0.1, dy=0.1, dtheta=1.0, local_refinement=False, **DETERMINISTIC)
+    r = plan(PlanRequest.standing(Pose2D(0, 0, 0), Pose2D(3.0, 0, 0), params), LocalPerceiver(cloud, params))
+    assert r.status == PlanStatus.NO_PLAN and "explored" in r.reason and r.steps == ()
+    assert r.stats.open_left == 0 and r.stats.expanded > 0
