@@ -67,12 +67,17 @@ class LocalPerceiver:
     Extra columns beyond xyz are carried along (used by the separative perceiver for labels).
     """
 
-    def __init__(self, cloud: np.ndarray, params: PlannerParams, cell: float = 0.05) -> None:
-        self.params = params
+    def __init__(self, cloud: np.ndarray, params: PlannerParams | None = None, cell: float = 0.05) -> None:
         self.index = GridIndex(cloud, cell)
         self.dropped = self.index.dropped
-        dr = params.support_radius
-        self._reach = math.hypot(HALF_L, HALF_W) + dr
+        """Non-finite cloud rows dropped [-]."""
+        self.prepare(params or PlannerParams())
+
+    def prepare(self, params: PlannerParams) -> None:
+        """Take the perception parameters of a request and reseed RANSAC (`plan` calls this first), so
+        one perceiver serves requests with changing parameters and the same request gives the same plan."""
+        self.params = params
+        self._reach = math.hypot(HALF_L, HALF_W) + params.support_radius
         self._rng = np.random.default_rng(params.seed)
         self._cos_slope = math.cos(params.max_slope)
 

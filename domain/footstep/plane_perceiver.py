@@ -14,7 +14,7 @@ class PlanePerceiver(LocalPerceiver):
     """Plans on the planes of a whole-cloud segmentation: only points on a plane support a foot, and a
     footstep lies on the plane most of the points under its sole belong to (no local fitting)."""
 
-    def __init__(self, seg: Segmentation, params: PlannerParams, cell: float = 0.05) -> None:
+    def __init__(self, seg: Segmentation, params: PlannerParams | None = None, cell: float = 0.05) -> None:
         on = seg.labels >= 0
         if on.any():
             cloud = np.column_stack((seg.points[on], seg.labels[on].astype(float)))

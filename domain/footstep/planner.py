@@ -24,6 +24,8 @@ Clock = Callable[[], float]
 class Perceiver(Protocol):
     """What the planner needs from perception (LocalPerceiver and PlanePerceiver provide it)."""
 
+    def prepare(self, params: PlannerParams) -> None: ...
+
     def footprint(self, x: float, y: float, theta: float) -> Footprint: ...
 
     def estimate_plane(self, fp: Footprint) -> Plane | None: ...
@@ -75,6 +77,7 @@ def plan(request: PlanRequest, perceiver: Perceiver, clock: Clock = time.perf_co
 
     Never raises for an unreachable or unsupported goal: the result says NO_PLAN with a reason, or
     PARTIAL (path to the accepted node nearest the goal) when the time budget or expansion cap ran out.
+    The perceiver takes the request's parameters; it is not thread-safe (one plan at a time).
     """
     return _Search(request, perceiver, clock).run()
 
@@ -84,6 +87,7 @@ class _Search:
         self.req = request
         self.p: PlannerParams = request.params
         self.per = perceiver
+        perceiver.prepare(self.p)
         self.clock = clock
         self.t0 = clock()
         self.tp = 0.0

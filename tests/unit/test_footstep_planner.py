@@ -209,3 +209,17 @@ def test_an_island_is_explored_to_the_end_and_answered_no_plan() -> None:
     r = plan(PlanRequest.standing(Pose2D(0, 0, 0), Pose2D(3.0, 0, 0), params), LocalPerceiver(cloud, params))
     assert r.status == PlanStatus.NO_PLAN and "explored" in r.reason and r.steps == ()
     assert r.stats.open_left == 0 and r.stats.expanded > 0
+
+
+def test_the_same_request_gives_the_same_plan_and_parameters_follow_the_request() -> None:
+    t = terrain.stairs(seed=9)
+    per = LocalPerceiver(t.points)
+    a = PlannerParams(**DETERMINISTIC)
+    b = a.updated({"dx": 0.08, "dy": 0.08, "support_radius": 0.02})
+    req_a = PlanRequest.standing(Pose2D(*t.start), Pose2D(*t.goal), a)
+    first = plan(req_a, per)
+    plan(PlanRequest.standing(Pose2D(*t.start), Pose2D(*t.goal), b), per)
+    assert per.params is b
+    again = plan(req_a, per)
+    assert [(s.side, s.x, s.y, s.theta) for s in first.steps] == [(s.side, s.x, s.y, s.theta) for s in again.steps]
+    assert np.array_equal(first.steps[-1].pose, again.steps[-1].pose)
