@@ -1,0 +1,54 @@
+"""Grounding rules: each predicate's truth value from geometric and force observations."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from domain.grounding.world import ItemShape, SupportSurface
+
+
+@dataclass(frozen=True)
+class RuleParams:
+    """Thresholds of the rules: on: bottom within z_tolerance_m [m] of the top and inside the
+    top's outline (less margin_m [m]); grasp: gripper closed beyond closed_fraction [-], item
+    within hold_distance_m [m] of the hand, and a held load above min_load_n [N]; poured: a
+    held-weight change beyond pour_change_n [N]."""
+
+    z_tolerance_m: float = 0.03
+    margin_m: float = 0.0
+    closed_fraction: float = 0.5
+    hold_distance_m: float = 0.15
+    min_load_n: float = 0.2
+    pour_change_n: float = 1.0
+
+
+def on_support(item_position: np.ndarray, item: ItemShape, support: SupportSurface, p: RuleParams) -> bool:
+    """(on item support): the item's bottom rests on the support's top, inside its outline."""
+    x, y, z = (float(v) for v in item_position)
+    bottom = z - item.bottom_offset_m
+    inside = all(
+        abs(c - o) <= h - p.margin_m
+        for c, o, h in zip((x, y), support.center, support.half_extents, strict=True)
+    )
+    return inside and abs(bottom - support.top_z) <= p.z_tolerance_m
+
+
+def holds(gripper_closed: float, hand_to_item_m: float, held_load_n: float, p: RuleParams) -> bool:
+    """(grasp arm item): the gripper is closed around the item, near the hand, and carries load.
+
+    gripper_closed: 0 open .. 1 closed [-]; held_load_n: wrist force magnitude above the unloaded
+    hand [N]."""
+    return gripper_closed >= p.closed_fraction and hand_to_item_m <= p.hold_distance_m and held_load_n >= p.min_load_n
+
+
+def poured_after(previous: bool, load_at_grasp_n: float, load_now_n: float, p: RuleParams) -> bool:
+    """(poured item) for a held item: gaining weight beyond pour_change_n fills it, losing weight
+    beyond it empties it; otherwise it stays as it was."""
+    change = load_now_n - load_at_grasp_n
+    if change >= p.pour_change_n:
+        return True
+    if change <= -p.pour_change_n:
+        return False
+    return previous
