@@ -13,7 +13,9 @@ frames from a head camera about 1 m away; domain/tracking/synthetic.py):
 
     .venv/bin/python bench/tracker.py [--quick]
 
-One JSON object per line on stdout. Timings are wall-clock medians on a shared machine.
+One JSON object per line on stdout. Timings: ms_median/fps are wall-clock medians of the
+per-frame compute time (inflated when other processes share the 2 cores); cpu_ms_median/fps_cpu
+are process CPU time per frame (all threads), the cost of the algorithm itself.
 """
 
 from __future__ import annotations
@@ -43,9 +45,11 @@ def emit(row: dict) -> None:
 def run(seq: Sequence, params: TrackerParams, seed: int = 2) -> dict:
     ref = reference_from_shapes(seq.obj.shapes, 0.004, seq.name)
     tr = ObjectTracker(ref, seq.frames[0].truth_pose, params, np.random.default_rng(seed))
-    err, rot, times, states, parts = [], [], [], [], []
+    err, rot, times, cpu, states, parts = [], [], [], [], [], []
     for f in seq.frames:
+        c0 = time.process_time()
         e = tr.update(f.xyz, f.rgb, f.stamp)
+        cpu.append(time.process_time() - c0)
         d = e.pose - f.truth_pose
         d[3:] = wrap_angle(d[3:])
         err.append(d)
@@ -60,6 +64,8 @@ def run(seq: Sequence, params: TrackerParams, seed: int = 2) -> dict:
     stable = np.array([s is TrackState.STABLE for s in states])
     rms = np.sqrt(np.mean(err_a**2, axis=0))
     t_track = times_a[tracking] if tracking.any() else times_a
+    cpu_a = np.array(cpu)
+    cpu_track = cpu_a[tracking] if tracking.any() else cpu_a
     return {
         "ref_points": tr.reference_points,
         "frame_points": int(np.mean([len(f.xyz) for f in seq.frames])),
@@ -67,6 +73,8 @@ def run(seq: Sequence, params: TrackerParams, seed: int = 2) -> dict:
         "ms_median": round(float(np.median(t_track)) * 1e3, 2),
         "ms_mean": round(float(np.mean(t_track)) * 1e3, 2),
         "fps": round(1.0 / float(np.median(t_track)), 1),
+        "cpu_ms_median": round(float(np.median(cpu_track)) * 1e3, 2),
+        "fps_cpu": round(1.0 / max(float(np.median(cpu_track)), 1e-6), 1),
         "particles_mean": round(float(np.mean([p for p in parts if p])), 1),
         "rms_t_mm": round(float(np.sqrt(np.mean(np.sum(err_a[:, :3] ** 2, axis=1)))) * 1e3, 2),
         "rms_rot_deg": round(float(np.degrees(np.sqrt(np.mean(np.square(rot))))), 2),
