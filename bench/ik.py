@@ -154,7 +154,7 @@ def bench_tables(q0: np.ndarray, quick: bool, out: Path | None) -> None:
     for m, e in zip(ms, table_m.entries, strict=True):
         emit(bench="door_qm_table", n_collision=m.n_collision, n_traj=m.n_traj, t_m_ms=m.time_s * 1e3,
              q_m=m.quality, feasible=m.feasible, on_frontier=id(e) in frontier)
-    ref = solve_trajectory(problem, IkParams(n_collision=30, n_traj=10))
+    ref = solve_trajectory(problem, IkParams(n_collision=30, n_traj=10, com_mode="hold"))  # thesis 7.2.2
     samples = speed_samples(ref.q_trajectory, "left")
     for s in samples:
         emit(bench="door_qe_curve", speed_fraction=s.speed_fraction, t_e_s=s.duration_s, d_zmp_m=s.d_zmp_m,

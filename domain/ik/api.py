@@ -207,6 +207,8 @@ def _classify(outcome: SolveOutcome, params: IkParams) -> tuple[Infeasibility | 
         return Infeasibility.SELF_COLLISION, f"a considered pair is {ev.min_distance_m * 1e3:.1f} mm apart (margin {params.margin_m * 1e3:.0f} mm); {residual}"
     if outcome.blocked_by_collision:
         return Infeasibility.TARGET_IN_COLLISION, f"self-collision avoidance blocks the target; {residual}"
+    if outcome.balance_bound:
+        return Infeasibility.BALANCE, f"reaching further would move the CoM out of the support polygon; {residual}"
     return Infeasibility.UNREACHABLE, f"target not reached in {outcome.iterations} iterations; {residual}"
 
 

@@ -25,10 +25,14 @@ class IkParams:
         accepted as feasible [m], [rad].
     feet_tolerance_m: allowed sole displacement [m] (and the same figure in [rad]).
     com_margin_m: the CoM must stay this far inside the support polygon [m].
+    com_mode: "interval" (default) lets the CoM move anywhere at least com_margin_m inside the
+        support polygon; "hold" keeps its initial ground position (the thesis's test motion).
     max_step_rad: largest joint change per iteration [rad] (base translation in [m]).
     damping: base Levenberg-Marquardt damping added to the hand task [-].
     posture_gain: pull towards the initial posture in the null space, per iteration [-].
     time_limit_s: wall-clock budget of one call; exceeding it gives an infeasible TIMEOUT answer [s].
+    leg_weight / torso_weight: cost of moving a leg joint (and the floating base) or a torso joint
+        relative to an arm joint in the least-norm metric [-]; higher keeps the body still.
     move_other_arm: let the arm that does not carry the task move too (for balance); off by
         default, which keeps the other arm still and the motion predictable.
     """
@@ -45,10 +49,13 @@ class IkParams:
     accept_rotation_rad: float = math.radians(1.0)
     feet_tolerance_m: float = 1e-3
     com_margin_m: float = 0.02
+    com_mode: str = "interval"
     max_step_rad: float = 0.5
     damping: float = 1e-3
     posture_gain: float = 0.05
     time_limit_s: float = 2.0
+    leg_weight: float = 10.0
+    torso_weight: float = 3.0
     move_other_arm: bool = False
 
     def __post_init__(self) -> None:
@@ -75,8 +82,14 @@ class IkParams:
             raise IkInputError(
                 f"IkParams.influence_m must exceed margin_m ({self.margin_m}), got {self.influence_m}"
             )
+        if self.com_mode not in ("interval", "hold"):
+            raise IkInputError(f"IkParams.com_mode must be 'interval' or 'hold', got {self.com_mode!r}")
         if not 0 < self.damper_gain <= 1:
             raise IkInputError(f"IkParams.damper_gain must be in (0, 1], got {self.damper_gain}")
+        for name in ("leg_weight", "torso_weight"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise IkInputError(f"IkParams.{name} must be a finite positive number, got {value}")
         for name in ("com_margin_m", "damping", "posture_gain"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):

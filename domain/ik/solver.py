@@ -8,8 +8,12 @@ One iteration at configuration q (reduced model, nv = 34):
 2. level 2: the hand pose (6 rows, log6 error), damped least squares with the Sugihara
    Levenberg-Marquardt damping E + w (E = LM_FACTOR |e|^2), in the null space of level 1;
 3. level 3: a small pull to the initial posture in the null space of levels 1 and 2.
-All levels are solved in the weighted-least-norm metric of Chan & Dubey (joint-limit avoidance,
-[130]); the step is scaled to `max_step_rad`, integrated on the configuration manifold and
+The CoM is either held at its initial ground position (com_mode "hold", the thesis's test motion)
+or kept inside the support polygon shrunk by com_margin (com_mode "interval", default: a task
+interval after Gienger et al. [129], whose edges enter level 1 as inequalities like the dampers).
+All levels are solved in a weighted-least-norm metric: a fixed group weight (legs and floating
+base `leg_weight`, torso `torso_weight`, arms 1, so the arm does the reaching and the legs only
+what balance needs) times the Chan & Dubey joint-limit weights ([130]); the step is scaled to `max_step_rad`, integrated on the configuration manifold and
 clipped to the joint limits. Dampers enter level 1 by a small active set: solve, add the rows the
 step would violate, solve again (at most ACTIVE_SET_ROUNDS times).
 """
@@ -30,6 +34,8 @@ from domain.ik.support_polygon import SupportPolygon
 from domain.ik.tasks import frame_error, frame_task_jacobian
 
 ACTIVE_SET_ROUNDS = 4
+COM_INFLUENCE_M = 0.03
+"""Support-polygon edges closer than com_margin + this to the CoM enter the active set [m]."""
 LM_FACTOR = 0.02
 """Sugihara damping E = LM_FACTOR |e|^2 (thesis-era LM uses 1/2; measured: 0.02 converges in fewer iterations) [-]."""
 DAMPER_BUFFER_M = 0.002
@@ -72,6 +78,7 @@ class SolveOutcome:
     timed_out: bool
     blocked_by_collision: bool
     acceptable: bool
+    balance_bound: bool = False
 
 
 EXACT_DAMPING = 1e-10
@@ -111,7 +118,30 @@ class WholeBodySolver:
         self._joint_v = np.arange(6, nv)
         self._joint_q = np.arange(7, self.model.nq)
         self._lower = ik_model.q_lower[self._joint_q]
+        self._groups: dict[str, np.ndarray] = {"base": np.arange(6)}
+        for group in ("leg", "torso"):
+            self._groups[group] = np.array(
+                [
+                    self.model.joints[j].idx_v
+                    for j in range(2, self.model.njoints)
+                    if self.model.names[j].startswith(f"{group}_")
+                ],
+                dtype=int,
+            )
+        self._weights_for: tuple[float, float] | None = None
+        self._weights = np.ones(nv)
         self._upper = ik_model.q_upper[self._joint_q]
+
+    def _group_weights(self, params: IkParams) -> np.ndarray:
+        """Joint-space metric: legs (and the floating base they carry) and torso cost more than arms."""
+        key = (params.leg_weight, params.torso_weight)
+        if key != self._weights_for:
+            w = np.ones(self.model.nv)
+            w[self._groups["base"]] = params.leg_weight
+            w[self._groups["leg"]] = params.leg_weight
+            w[self._groups["torso"]] = params.torso_weight
+            self._weights, self._weights_for = w, key
+        return self._weights
 
     # ------------------------------------------------------------------ kinematics
     def set_pairs(self, n: int) -> int:
@@ -212,6 +242,7 @@ class WholeBodySolver:
         best: tuple[float, np.ndarray, Evaluation] | None = None
         stall = 0
         blocked = False
+        balance_bound = False
         timed_out = False
         converged = False
         iterations = 0
@@ -247,8 +278,8 @@ class WholeBodySolver:
 
             # weights (Chan-Dubey WLN) as a change of variables dq = S x
             grad = limit_gradient(q[self._joint_q], self._lower, self._upper)
-            w = np.ones(nv)
-            w[self._joint_v] = wln_weights(grad, prev_grad)
+            w = self._group_weights(params).copy()
+            w[self._joint_v] *= wln_weights(grad, prev_grad)
             prev_grad = grad
             s = 1.0 / np.sqrt(w)
             if frozen_v is not None:
@@ -260,8 +291,9 @@ class WholeBodySolver:
                 e, mt = frame_error(self.data, fid, sole)
                 rows.append(frame_task_jacobian(model, self.data, fid, mt))
                 rhs.append(e)
-            rows.append(self._jcom[:2])
-            rhs.append(cons.com_target_xy - self.data.com[0][:2])
+            if params.com_mode == "hold":
+                rows.append(self._jcom[:2])
+                rhs.append(cons.com_target_xy - self.data.com[0][:2])
             a1 = np.vstack(rows)
             b1 = np.concatenate(rhs)
 
@@ -280,6 +312,17 @@ class WholeBodySolver:
             near_rows = {int(k): self.distance_row(int(k)) for k in near}
             near_rhs = {int(k): -params.damper_gain * (distances[k] - safe) for k in near}
             active: list[int] = [k for k in near_rhs if distances[k] < safe]
+            if params.com_mode == "interval":
+                # task interval (Gienger et al. [129]): the CoM may move freely inside the support
+                # polygon shrunk by com_margin; edges it comes near become inequality rows
+                edge_d = cons.polygon.edge_distances(self.data.com[0][:2])
+                jc = self._jcom[:2]
+                for e in np.flatnonzero(edge_d < params.com_margin_m + COM_INFLUENCE_M):
+                    key = -1 - int(e)
+                    near_rows[key] = cons.polygon.inward_normals[e] @ jc
+                    near_rhs[key] = params.com_margin_m - float(edge_d[e])
+                    if edge_d[e] < params.com_margin_m:
+                        active.append(key)
             dq = np.zeros(nv)
             for _round in range(ACTIVE_SET_ROUNDS + 1):
                 if active:
@@ -305,7 +348,8 @@ class WholeBodySolver:
                 if not violated:
                     break
                 active.extend(violated)
-            blocked = bool(active)
+            blocked = any(k >= 0 for k in active)
+            balance_bound = any(k < 0 for k in active)
             peak = float(np.abs(dq).max())
             if peak > params.max_step_rad:
                 dq *= params.max_step_rad / peak
@@ -324,4 +368,5 @@ class WholeBodySolver:
             timed_out=timed_out,
             blocked_by_collision=blocked,
             acceptable=best[0] < math.inf,
+            balance_bound=balance_bound,
         )

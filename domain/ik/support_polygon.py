@@ -28,6 +28,16 @@ class SupportPolygon:
         object.__setattr__(self, "_normals", normals)
         object.__setattr__(self, "_offsets", offsets)
 
+    @property
+    def inward_normals(self) -> np.ndarray:
+        """Unit inward normal (k, 2) of each edge (edge i runs from vertex i to vertex i+1)."""
+        return self._normals
+
+    def edge_distances(self, point_xy: np.ndarray) -> np.ndarray:
+        """Signed distance (k,) of a point to each edge line, positive on the inside [m]."""
+        p = np.asarray(point_xy, dtype=float)[:2]
+        return self._normals @ p - self._offsets
+
     def signed_distance(self, point_xy: np.ndarray) -> float:
         """Distance of a point inside the polygon to its boundary (min over edges), negative outside [m]."""
         p = np.asarray(point_xy, dtype=float)[:2]

@@ -120,7 +120,8 @@ def test_zmp_matches_inverse_dynamics(seed: int) -> None:
 
 @pytest.fixture(scope="module")
 def door_waypoints() -> np.ndarray:
-    r = solve_trajectory(TrajectoryProblem("left", door_path(), standing_q()), IkParams(n_traj=8))
+    # the thesis's test motion for q_E holds the CoM still (7.2.2)
+    r = solve_trajectory(TrajectoryProblem("left", door_path(), standing_q()), IkParams(n_traj=8, com_mode="hold"))
     assert r.feasible
     return r.q_trajectory
 
