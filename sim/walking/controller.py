@@ -286,6 +286,7 @@ class WalkingController:
                 self._schedule.replace_steps(t, [self._to_plan(fs) for fs in steps], walk_id)
             elif kind == "stop":
                 self._schedule.stop(t)
+                self._walk_steps = {}  # nothing left to re-plan after a landing
             elif kind == "params":
                 self.params = arg  # type: ignore[assignment]
                 self._damping.gain = self.params.foot_damping_gain

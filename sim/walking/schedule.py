@@ -203,38 +203,30 @@ class Schedule:
         return min(1.0, max(0.0, (t - phase.t_start) / phase.duration))
 
     def stop(self, t: float) -> float:
-        """Stop at the next breakpoint: at once in double support, at the landing of the current
-        swing in single support. Rewrites the later phases; returns the time [s] the stop takes
+        """Stop at the next breakpoint: at once in double support (no further step starts), at the
+        landing of the current swing in single support. The double support under way (or the one
+        after the landing) still carries the ZMP to the front foot, which brakes the CoM; a final
+        transfer then brings it to the middle of the feet. Returns the time [s] the stop takes
         effect."""
         i = self.index_at(t)
         phase = self.phases[i]
-        off = self.params.zmp_offset_x_m
         if phase.kind == STANDING or phase.final:
             return t
-        if phase.kind == SINGLE:
-            assert phase.swing is not None and phase.target is not None
-            feet = {**phase.feet, phase.swing: phase.target}
-            start = phase.t_end
-            zmp = phase.zmp_end
-            kept = self.phases[: i + 1]
-            step_index = phase.step_index
-            footstep = phase.footstep
-        else:
-            feet = phase.feet
-            start = t
-            zmp = self.zmp_at(np.array([t]))[0]
-            kept = [p for p in self.phases[:i] if p.t_start < t]
-            if phase.t_start < t:
-                kept.append(_truncated(phase, t, zmp))
-            step_index = phase.step_index
-            footstep = phase.footstep
-        end = feet_middle(feet, off)
+        effective = phase.t_end if phase.kind == SINGLE else t
+        j = i + 1 if phase.kind == SINGLE else i
+        kept = self.phases[: j + 1]
+        last = kept[-1]
+        if last.kind != DOUBLE or last.final:
+            return effective
+        feet = last.feet
+        end = feet_middle(feet, self.params.zmp_offset_x_m)
+        start = last.t_end
         final_s = self.params.final_transfer_s
-        kept.append(Phase(DOUBLE, start, start + final_s, step_index, feet, zmp, end, footstep=footstep,
-                          final=True, walk_id=phase.walk_id))
-        kept.append(Phase(STANDING, start + final_s, math.inf, step_index, feet, end, end, walk_id=phase.walk_id))
+        kept.append(Phase(DOUBLE, start, start + final_s, last.step_index, feet, last.zmp_end, end,
+                          footstep=None, final=True, walk_id=last.walk_id))
+        kept.append(Phase(STANDING, start + final_s, math.inf, last.step_index, feet, end, end, walk_id=last.walk_id))
         self._set(kept)
-        return start
+        return effective
 
     def replace_steps(self, t: float, footsteps: list[Footstep], walk_id: int, first_index: int = 0) -> float:
         """Walk `footsteps` instead of the remaining steps, from the next breakpoint (at once in

@@ -76,8 +76,9 @@ def test_stop_in_single_support_takes_effect_at_landing():
     effective = s.stop(t)
     assert effective == pytest.approx(ph.t_end)
     after = s.phase_at(effective + 1e-6)
-    assert after.kind == DOUBLE and after.final and after.step_index == ph.step_index
-    assert s.phases[-1].kind == STANDING
+    assert after.kind == DOUBLE and after.step_index == ph.step_index
+    assert [p.kind for p in s.phases if p.t_start >= effective] == [DOUBLE, DOUBLE, STANDING]
+    assert s.phases[-2].final
     assert all(p.step_index <= ph.step_index for p in s.phases)
     end = s.zmp_at(np.array([1e3]))[0]
     feet = s.phases[-1].feet

@@ -1,0 +1,104 @@
+"""TALOS walks in MuJoCo physics: straight, turn, side-step, stop at a breakpoint and resume, cable, push.
+
+Scoring reads ground truth (falls, true soles); the controller only gets sensor readings. One
+seed per scenario here (the 10-seed sweep is `bench/walking.py`).
+"""
+
+import math
+
+import pytest
+
+from sim.walking import patterns
+from sim.walking.scenarios import attach, make_world, run_until_standing, walk_scenario
+from sim.walking.schedule import DOUBLE, SINGLE, STANDING
+
+pytestmark = pytest.mark.slow
+
+
+def test_walks_three_metres_straight():
+    r = walk_scenario(patterns.straight(3.0), seed=0)
+    assert not r.fell
+    assert r.final_error_m < 0.10
+    assert r.final_yaw_error_rad < 0.1
+    assert len(r.landed) == 16
+    assert r.odometry_error_m < 0.10
+
+
+def test_turns_ninety_degrees_in_place():
+    r = walk_scenario(patterns.turn(math.pi / 2), seed=1)
+    assert not r.fell
+    assert r.final_error_m < 0.10
+    assert r.final_yaw_error_rad < 0.25
+
+
+def test_side_steps_half_a_metre():
+    r = walk_scenario(patterns.side_step(0.5), seed=2)
+    assert not r.fell
+    assert r.final_error_m < 0.10
+
+
+def test_stop_mid_swing_waits_for_double_support_then_resumes():
+    world = make_world("flat", seed=3)
+    ctrl = attach(world)
+    world.run(0.5)
+    ctrl.walk(patterns.straight(2.0))
+    # run into the middle of the second single support
+    while not (ctrl.phase.kind == SINGLE and ctrl.phase.step_index == 1
+               and world.time - ctrl.phase.t_start > 0.3):
+        world.run(0.01)
+        assert world.time < 10.0
+    swing_end = ctrl.phase.t_end
+    t_request = world.time
+    ctrl.stop()
+    fell, _ = run_until_standing(world, ctrl, 8.0)
+    assert not fell
+    log = [e for e in ctrl.phase_log if e.time_s >= t_request]
+    assert log[0].kind == DOUBLE and log[0].time_s == pytest.approx(swing_end, abs=0.005)
+    assert log[0].step_index == 1
+    assert all(e.kind != SINGLE for e in log)  # no step after the breakpoint
+    assert log[-1].kind == STANDING
+    # a new footstep list from where the feet are now
+    mid = 0.5 * (ctrl.odom.sole_pose("left")[0] + ctrl.odom.sole_pose("right")[0])
+    walk_id = ctrl.walk(patterns.straight(0.6, start=(float(mid[0]), float(mid[1]), 0.0)))
+    fell, _ = run_until_standing(world, ctrl, 10.0)
+    assert not fell
+    resumed = [e for e in ctrl.phase_log if e.walk_id == walk_id and e.kind == SINGLE]
+    assert len(resumed) == 4
+    assert not world.truth().fallen
+
+
+def test_stop_in_double_support_takes_effect_at_once():
+    world = make_world("flat", seed=4)
+    ctrl = attach(world)
+    world.run(0.5)
+    ctrl.walk(patterns.straight(2.0))
+    while not (ctrl.phase.kind == DOUBLE and ctrl.phase.step_index == 2):
+        world.run(0.002)
+        assert world.time < 10.0
+    t_request = world.time
+    ctrl.stop()
+    fell, _ = run_until_standing(world, ctrl, 6.0)
+    assert not fell
+    after = [e for e in ctrl.phase_log if e.time_s > t_request]
+    assert [e.kind for e in after] == [STANDING]
+
+
+def test_stepping_onto_the_cable_is_measured_not_a_fall():
+    """The last two steps land on the 5 mm cable 0.6 m ahead; the robot stops there, standing."""
+    world = make_world("cable", seed=5)
+    ctrl = attach(world)
+    world.run(0.5)
+    ctrl.walk(patterns.straight(0.6, step_m=0.2))
+    fell, _ = run_until_standing(world, ctrl, 12.0)
+    assert not fell
+    landed = ctrl.take_landed()
+    on_cable = [s.normal_error_rad for s in landed if abs(s.planned_position[0] - 0.6) < 0.01]
+    flat = [s.normal_error_rad for s in landed if s.planned_position[0] < 0.5]
+    assert len(on_cable) == 2 and len(flat) == 2
+    assert max(on_cable) > 0.01  # measurable (thesis Table 6.1: 0.016-0.06 rad)
+    assert max(on_cable) > 2 * max(flat)
+
+
+def test_survives_a_push_while_standing_and_walking():
+    r = walk_scenario(patterns.straight(1.0), seed=6, pushes=[(0.2, (60.0, 0.0, 0.0), 0.1), (3.0, (0.0, 40.0, 0.0), 0.1)])
+    assert not r.fell
