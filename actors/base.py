@@ -2,7 +2,8 @@
 
 An actor is configured in `__init__` (no I/O), opens the bus and declares its keys in `setup`
 (failing fast), then reacts to messages, requests and timers until asked to stop, and undeclares
-everything in `shutdown`. Every handler runs on the actor's asyncio loop under a guard: a
+everything in `shutdown`. Runtime state lives in `_rt_*` attributes, so subclasses may use any
+other names. Every handler runs on the actor's asyncio loop under a guard: a
 malformed message is logged and counted, a handler that raises is logged and counted, and
 neither stops the actor. Heavy work goes to a worker thread with `run_blocking`. The actor holds
 a liveliness token `alive/<name>` and publishes `ActorHealth` on `health/<name>` every second.
@@ -54,12 +55,12 @@ class Actor:
         self.state = "configured"
         self.counters: Counter[str] = Counter()
         self.log = get_logger(actor=name)
-        self._bus: Bus | None = None
-        self._tasks: set[asyncio.Task[Any]] = set()
-        self._subscriptions: list[Subscription] = []
-        self._publishers: list[Publisher] = []
-        self._started = time.monotonic()
-        self._stop: asyncio.Event | None = None
+        self._rt_bus: Bus | None = None
+        self._rt_tasks: set[asyncio.Task[Any]] = set()
+        self._rt_subscriptions: list[Subscription] = []
+        self._rt_publishers: list[Publisher] = []
+        self._rt_started = time.monotonic()
+        self._rt_stop: asyncio.Event | None = None
 
     # -- hooks for subclasses --------------------------------------------------------------------
     async def setup(self) -> None:
@@ -80,14 +81,14 @@ class Actor:
     @property
     def bus(self) -> Bus:
         """The open bus; only valid from `setup` on."""
-        if self._bus is None:
+        if self._rt_bus is None:
             raise ActorError(f"actor {self.name}: the bus is not open before setup")
-        return self._bus
+        return self._rt_bus
 
     def publisher(self, topic: str, high_rate: bool = False) -> Publisher:
         """Declare a publisher. High-rate streams drop under congestion instead of blocking."""
         publisher = self.bus.publisher(topic, reliable=not high_rate, drop_when_congested=high_rate)
-        self._publishers.append(publisher)
+        self._rt_publishers.append(publisher)
         return publisher
 
     def subscribe(
@@ -102,7 +103,7 @@ class Actor:
         """Call `handler(msg)` (or `handler(key, msg)` with `with_key`) for each message of
         `message_type` on `topic`. latest_only: a slow handler sees only the newest sample."""
         sub = self.bus.subscribe(topic, latest_only=latest_only, capacity=capacity)
-        self._subscriptions.append(sub)
+        self._rt_subscriptions.append(sub)
         self.spawn(self._consume(sub, message_type, handler, with_key), name=f"sub:{topic}")
         return sub
 
@@ -152,24 +153,24 @@ class Actor:
         """Start a task that lives until shutdown; its crash is logged and counted."""
         task = asyncio.ensure_future(coro)
         task.set_name(f"{self.name}:{name}")
-        self._tasks.add(task)
+        self._rt_tasks.add(task)
         task.add_done_callback(self._task_done)
         return task
 
     def request_stop(self) -> None:
         """Ask the actor to shut down (thread-safe from the loop)."""
-        if self._stop is not None:
-            self._stop.set()
+        if self._rt_stop is not None:
+            self._rt_stop.set()
 
     # -- the run loop ----------------------------------------------------------------------------
     async def run(self, stop: asyncio.Event | None = None) -> None:
         """Open the bus, set up, run until `stop` is set, then shut down and close the bus."""
-        self._stop = stop or asyncio.Event()
-        self._started = time.monotonic()
+        self._rt_stop = stop or asyncio.Event()
+        self._rt_started = time.monotonic()
         self.state = "setting_up"
         self.log.info("actor_setting_up", pid=os.getpid(), bus=str(self.bus_config))
         async with Bus(self.bus_config) as bus:
-            self._bus = bus
+            self._rt_bus = bus
             health = bus.publisher(K.HEALTH.format(actor=self.name))
             param_state = bus.publisher(K.PARAM_STATE.format(actor=self.name))
             try:
@@ -185,7 +186,7 @@ class Actor:
             self.log.info("actor_running")
             self.every(self.health_period_s, lambda: health.put(self._health()), name="health")
             health.put(self._health())
-            await self._stop.wait()
+            await self._rt_stop.wait()
             self.state = "stopping"
             self.log.info("actor_stopping")
             await self._cancel_tasks()
@@ -195,7 +196,7 @@ class Actor:
                 self.log.exception("actor_shutdown_failed")
             self.state = "stopped"
             health.put(self._health())
-        self._bus = None
+        self._rt_bus = None
         self.log.info("actor_stopped", counters=dict(self.counters))
 
     # -- internals -------------------------------------------------------------------------------
@@ -263,14 +264,14 @@ class Actor:
 
     def _health(self) -> ActorHealth:
         counters = dict(self.counters)
-        counters["dropped"] = sum(sub.inbox.dropped for sub in self._subscriptions)
-        counters["published"] = sum(pub.published for pub in self._publishers)
+        counters["dropped"] = sum(sub.inbox.dropped for sub in self._rt_subscriptions)
+        counters["published"] = sum(pub.published for pub in self._rt_publishers)
         return ActorHealth(
             stamp=wall_stamp(),
             actor=self.name,
             state=self.state,
             pid=os.getpid(),
-            uptime_s=time.monotonic() - self._started,
+            uptime_s=time.monotonic() - self._rt_started,
             counters=counters,
         )
 
@@ -280,7 +281,7 @@ class Actor:
             self.log.warning("malformed_message", key=key, error=reason, malformed_total=count)
 
     def _task_done(self, task: asyncio.Task[Any]) -> None:
-        self._tasks.discard(task)
+        self._rt_tasks.discard(task)
         if task.cancelled():
             return
         exc = task.exception()
@@ -289,9 +290,9 @@ class Actor:
             self.log.error("task_crashed", task=task.get_name(), error=f"{type(exc).__name__}: {exc}")
 
     async def _cancel_tasks(self) -> None:
-        for sub in self._subscriptions:
+        for sub in self._rt_subscriptions:
             sub.close()
-        tasks = list(self._tasks)
+        tasks = list(self._rt_tasks)
         for task in tasks:
             task.cancel()
         await asyncio.gather(*tasks, return_exceptions=True)

@@ -10,7 +10,10 @@ from domain.errors import InvalidValue
 from domain.messages.base import message
 from domain.messages.stamp import Stamp
 
-TASK_STATES = ("received", "rejected", "planning", "executing", "waiting", "succeeded", "failed", "cancelled")
+TASK_STATES = (
+    "received", "rejected", "planning", "executing", "stopping", "verifying", "waiting", "succeeded", "failed",
+    "cancelled",
+)
 
 
 @message("Goal")
@@ -42,6 +45,7 @@ class TaskStatus:
     state: str
     detail: str = ""
     reporter: str = ""
+    replan_cause: str = ""
 
     def __post_init__(self) -> None:
         if self.state not in TASK_STATES:

@@ -112,7 +112,7 @@ STRATEGIES: dict[type, st.SearchStrategy] = {
     Goal: st.builds(Goal, stamp=stamps, goal_id=names, pddl=st.just("(poured cup)"),
                     deadline_s=st.one_of(st.none(), st.floats(0.1, 1e4))),
     TaskStatus: st.builds(TaskStatus, stamp=stamps, goal_id=names, state=st.sampled_from(TASK_STATES),
-                          detail=text, reporter=names),
+                          detail=text, reporter=names, replan_cause=text),
     Disturbance: st.builds(Disturbance, stamp=stamps, kind=names, args=st.dictionaries(names, json_values, max_size=4)),
     ActorHealth: healths,
     SupervisedActor: st.builds(SupervisedActor, name=names, module=names, pid=st.one_of(st.none(), st.integers(1, 2**22)),
