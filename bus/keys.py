@@ -30,7 +30,22 @@ EXEC_STOP = "exec/stop"
 EXEC_STATUS = "exec/status"
 SYMBOL_STATE = "symbol/state"
 OBJECT_POSE = "percept/object/{name}"
-SIM_DISTURB = "rpc/sim/disturb"
+# The robot (the sim actor is the robot's low-level process) and its sensors.
+SENSOR_JOINT_STATE = "sensor/joint_state"
+SENSOR_IMU = "sensor/imu"
+SENSOR_WRENCH = "sensor/wrench/{limb}"  # limb: left_ankle, right_ankle, left_wrist, right_wrist
+SENSOR_CLOUD = "sensor/cloud/{sensor}"  # raw clouds in the sensor frame: head_camera, laser
+SENSOR_HEALTH = "sensor/health"  # RobotHealth: temperatures, battery, encoder differences
+PERCEPT_CLOUD = "percept/cloud/{sensor}"  # clouds in the world frame from the estimated pose
+ODOMETRY = "state/odometry"  # PoseStamped: the base pose estimated from legs and IMU
+ROBOT_TRAJECTORY = "rpc/robot/trajectory"  # JointTrajectoryCommand -> CommandAck
+ROBOT_GRIPPER = "rpc/robot/gripper"  # GripperCommand -> CommandAck
+ROBOT_WALK = "rpc/robot/walk"  # WalkCommand -> CommandAck
+ROBOT_STOP = "rpc/robot/stop"  # StopCommand -> CommandAck
+WALK_PHASE = "robot/walk/phase"  # WalkPhase at every breakpoint
+LANDED_STEP = "robot/walk/landed"  # LandedStep after every landing
+SIM_TRUTH = "sim/truth/{what}"  # SimTruth: ground truth, for tests and benchmarks only
+SIM_DISTURB = "rpc/sim/disturb"  # Disturbance -> DisturbanceAck
 DEMO_CLOCK = "demo/clock"
 
 
