@@ -40,13 +40,16 @@ class StandingParams:
     CoP offset → ankle [rad/m] (admittance), and a limit on any correction [rad]. Signs and values
     were chosen by push trials on the flat floor (bench: 150 N for 0.2 s forward/backward, 120 N
     sideways); rate feedback through the stiff position servos made it worse, and CoP feedback made
-    the feet creep with arms moving, so both are off by default."""
+    the feet creep with arms moving, so both are off by default. leg_damping [N m s/rad]: the leg
+    servos' velocity gain this controller asks the world for (see `leg_servo_damping`); it removes
+    the ~1.5 s whole-body pitch sway that the stiff, undamped ankles otherwise leave."""
 
     k_ankle: float = 0.6
     k_hip: float = 0.3
     d_ankle: float = 0.0
     k_cop: float = 0.0
     max_correction: float = 0.2
+    leg_damping: float = 200.0
 
 
 class StandingController:
@@ -56,6 +59,12 @@ class StandingController:
         self.params = params or StandingParams()
         self._q_ref = half_sitting()
         self._dq_ref = np.zeros_like(self._q_ref)
+
+    @property
+    def leg_servo_damping(self) -> float:
+        """Velocity gain [N m s/rad] of the leg position servos while this controller is active
+        (the world applies it in the actuators, where the integrator treats it implicitly)."""
+        return self.params.leg_damping
 
     def set_posture(self, q_ref: np.ndarray, dq_ref: np.ndarray | None = None) -> None:
         """Posture to hold [rad] (and its rate [rad/s]), in ACTUATED_JOINTS order."""

@@ -98,6 +98,10 @@ class SimWorld:
         self.standing = StandingController()
         self._controller: Controller = self.standing
         self._overridden = np.zeros(len(self.index.joints), dtype=bool)
+        self._legs = np.array([j.startswith("leg_") for j in self.index.joints])
+        self._model_kv = -self.model.actuator_biasprm[self.index.act, 2].copy()
+        self._kv = self._model_kv.copy()
+        self._apply_servo_damping()
         self._last_command = JointCommand(q_des=half_sitting())
         self._health = HealthModel(len(self.index.joints), self._rng, health)
         self._camera = DepthCamera(camera or CameraConfig())
@@ -201,9 +205,16 @@ class SimWorld:
             q_des = np.where(self._overridden, q_ref, q_des)
         self._last_command = cmd
         self.data.ctrl[self.index.act] = np.clip(q_des, self.index.lower, self.index.upper)
-        tau = np.zeros(n) if cmd.tau_ff is None else np.asarray(cmd.tau_ff, dtype=float)
+        tau = np.zeros(n) if cmd.tau_ff is None else np.array(cmd.tau_ff, dtype=float)
         if tau.shape != (n,) or not np.all(np.isfinite(tau)):
             raise SimError(f"controller {type(self._controller).__name__} returned a bad tau_ff")
+        if cmd.dq_des is not None:  # the servo damps the velocity error, not the velocity
+            dq_des = np.asarray(cmd.dq_des, dtype=float)
+            if dq_des.shape != (n,) or not np.all(np.isfinite(dq_des)):
+                raise SimError(
+                    f"controller {type(self._controller).__name__} returned a bad dq_des"
+                )
+            tau += self._kv * dq_des
         self.data.qfrc_applied[self.index.dadr] = tau
         self._health.update(self.control_period, reading.q, reading.dq, reading.tau)
 
@@ -219,6 +230,17 @@ class SimWorld:
             raise BadCommand(f"{controller!r} has no update(reading) method")
         self._controller = controller if controller is not None else self.standing
         self._overridden[:] = False
+        self._apply_servo_damping()
+
+    def _apply_servo_damping(self) -> None:
+        """Leg servo velocity gain: the controller's `leg_servo_damping` [N m s/rad] if it has
+        one, else the model's (RobotParams.kv_leg)."""
+        kv = self._model_kv.copy()
+        wanted = getattr(self._controller, "leg_servo_damping", None)
+        if wanted is not None:
+            kv[self._legs] = float(wanted)
+        self._kv = kv
+        self.model.actuator_biasprm[self.index.act, 2] = -kv
 
     def reference(self) -> np.ndarray:
         """The commanded posture reference now [rad] (ACTUATED_JOINTS order)."""

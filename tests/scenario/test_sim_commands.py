@@ -114,3 +114,22 @@ def test_bad_construction_and_controllers_raise() -> None:
     world.set_controller(None)
     world.step(1)
     assert world.controller is world.standing
+
+
+def test_leg_servo_damping_follows_the_active_controller() -> None:
+    world = SimWorld("flat")
+    legs = [world.index.act[world.index.joint_index(j)] for j in talos.LEG_JOINTS["left"]]
+    arm = world.index.act[world.index.joint_index("arm_left_1_joint")]
+    assert np.allclose(world.model.actuator_biasprm[legs, 2], -world.standing.leg_servo_damping)
+
+    class Plain:
+        def update(self, reading):  # noqa: ANN001, ANN201
+            from sim.control.interface import JointCommand
+
+            return JointCommand(q_des=world.reference())
+
+    world.set_controller(Plain())
+    assert np.allclose(world.model.actuator_biasprm[legs, 2], 0.0)  # the model's own (kv_leg = 0)
+    world.set_controller(None)
+    assert np.allclose(world.model.actuator_biasprm[legs, 2], -world.standing.leg_servo_damping)
+    assert world.model.actuator_biasprm[arm, 2] == 0.0

@@ -39,3 +39,16 @@ def test_stands_thirty_seconds_with_arms_moving() -> None:
         assert np.linalg.norm(p[:2] - p0[:2]) < 0.02, side
     assert max(tracked) < 0.15  # the arms followed the trajectory
     assert np.max(np.abs(world.proprio().q[cols] - home)) < 0.05  # and came home
+
+
+def test_standing_does_not_sway() -> None:
+    from sim.control.standing import tilt
+
+    world = SimWorld("flat", seed=0)
+    world.command_trajectory(["head_1_joint"], [0.5], [[0.7]])  # a small excitation
+    world.run(3.0)
+    pitches = []
+    for _ in range(60):
+        world.run(0.05)
+        pitches.append(tilt(np.array(world.truth().base.orientation))[1])
+    assert np.ptp(pitches) < 0.002  # rad, over 3 s
