@@ -120,7 +120,8 @@ def table() -> Scene:
 
 
 def door() -> Scene:
-    """A door in a wall 1.5 m ahead, hinged on its left edge, with a lever handle (thesis 7.3)."""
+    """A door in a wall 1.5 m ahead, hinged on its left edge, opening away from the robot (a push
+    door, as at the DRC), with a lever handle that turns down (thesis 7.3)."""
     width, height, thick = 0.9, 2.0, 0.04
     wall_x = 1.5
     handle = Body(
@@ -143,7 +144,7 @@ def door() -> Scene:
         name="door",
         pos=(wall_x, width / 2, 0.0),
         mobility="hinge",
-        hinge=Hinge(axis=(0.0, 0.0, 1.0), range=(-1.8, 0.0), damping=5.0, frictionloss=1.0),
+        hinge=Hinge(axis=(0.0, 0.0, 1.0), range=(0.0, 1.8), damping=5.0, frictionloss=1.0),
         geoms=(
             Geom(
                 "box",

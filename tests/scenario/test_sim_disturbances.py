@@ -104,3 +104,16 @@ def test_bad_disturbances_raise_and_change_nothing(table: SimWorld) -> None:
     assert np.allclose(_pos(table, "plastic_bottle"), before)
     table.run(0.2)
     assert not table.truth().fallen
+
+
+def test_pushing_the_door_opens_its_hinge_and_the_valve_stays() -> None:
+    world = SimWorld("door", seed=0)
+    assert world.truth().hinges["door"] == pytest.approx(0.0, abs=1e-6)
+    world.disturb(
+        "push", force=(60.0, 0.0, 0.0), duration=1.0, body="door"
+    )  # pushed away from the robot
+    world.run(1.5)
+    assert world.truth().hinges["door"] > 0.05  # the door swings open about its hinge
+    valve = SimWorld("valve", seed=0)
+    valve.run(0.5)
+    assert valve.truth().hinges["valve"] == pytest.approx(0.0, abs=1e-3)  # friction holds the wheel
