@@ -23,21 +23,25 @@ class GridIndex:
         pts = np.asarray(points, dtype=float)
         if pts.ndim != 2 or pts.shape[1] < 3:
             raise InvalidCloud(f"cloud must have shape (n, 3) (extra columns allowed), got {pts.shape}")
-        finite = np.isfinite(pts[:, :3]).all(axis=1)
-        self.dropped = int(len(pts) - finite.sum())
+        finite = np.isfinite(pts[:, 0]) & np.isfinite(pts[:, 1]) & np.isfinite(pts[:, 2])
+        self.dropped = int(len(pts) - np.count_nonzero(finite))
         """Number of non-finite points dropped [-]."""
-        pts = pts[finite]
+        if self.dropped:
+            pts = pts[finite]
         if len(pts) == 0:
             raise InvalidCloud("cloud has no finite point")
         self.cell = float(cell)
-        self.lo = pts[:, :2].min(axis=0)
-        self.hi = pts[:, :2].max(axis=0)
-        ij = np.floor((pts[:, :2] - self.lo) / cell).astype(np.int64)
-        self.nx, self.ny = int(ij[:, 0].max()) + 1, int(ij[:, 1].max()) + 1
-        lin = ij[:, 0] * self.ny + ij[:, 1]
+        x, y = pts[:, 0], pts[:, 1]
+        # 1-D reductions: numpy's axis=0 reductions of an (n, 2) view are several times slower
+        self.lo = np.array([x.min(), y.min()])
+        self.hi = np.array([x.max(), y.max()])
+        i = ((x - self.lo[0]) * (1.0 / cell)).astype(np.int64)
+        j = ((y - self.lo[1]) * (1.0 / cell)).astype(np.int64)
+        self.nx, self.ny = int(i.max()) + 1, int(j.max()) + 1
+        lin = i * self.ny + j
         order = np.argsort(lin, kind="stable")
-        self.points = np.ascontiguousarray(pts[order])
-        self.starts = np.searchsorted(lin[order], np.arange(self.nx * self.ny + 1))
+        self.points = pts[order]
+        self.starts = np.concatenate(([0], np.cumsum(np.bincount(lin, minlength=self.nx * self.ny))))
 
     def __len__(self) -> int:
         return len(self.points)

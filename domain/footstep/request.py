@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+import numbers
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
 from enum import StrEnum
 
 import numpy as np
@@ -24,7 +26,7 @@ class Pose2D:
     def __post_init__(self) -> None:
         for name in ("x", "y", "theta"):
             v = getattr(self, name)
-            if not isinstance(v, int | float) or not math.isfinite(v):
+            if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
                 raise InvalidRequest(f"Pose2D.{name} must be a finite number, got {v!r}")
 
     def as_tuple(self) -> tuple[float, float, float]:
@@ -70,6 +72,38 @@ class PlanRequest:
             raise InvalidRequest(f"PlanRequest.start_z must be finite, got {self.start_z}")
 
     @staticmethod
+    def from_dict(d: Mapping[str, object], base: PlannerParams | None = None) -> PlanRequest:
+        """A request from plain values (as decoded from the bus): start_left, start_right, goal as
+        [x, y, theta]; optional first_swing "left"/"right", start_z [m], and params (changes applied
+        to `base` with PlannerParams.updated). Missing or malformed fields raise InvalidRequest."""
+        if not isinstance(d, Mapping):
+            raise InvalidRequest(f"plan request must be a mapping, got {type(d).__name__}")
+        unknown = sorted(set(d) - {"start_left", "start_right", "goal", "first_swing", "start_z", "params"})
+        if unknown:
+            raise InvalidRequest(f"plan request has unknown field(s) {unknown}")
+
+        def pose(name: str) -> Pose2D:
+            v = d.get(name)
+            if not isinstance(v, list | tuple) or len(v) != 3:
+                raise InvalidRequest(f"plan request field {name} must be [x, y, theta], got {v!r}")
+            return Pose2D(*v)
+
+        side = d.get("first_swing")
+        if side is not None:
+            if side not in ("left", "right"):
+                raise InvalidRequest(f"plan request first_swing must be 'left', 'right' or None, got {side!r}")
+            side = Side.LEFT if side == "left" else Side.RIGHT
+        z = d.get("start_z")
+        if z is not None and (isinstance(z, bool) or not isinstance(z, numbers.Real)):
+            raise InvalidRequest(f"plan request start_z must be a number, got {z!r}")
+        changes = d.get("params") or {}
+        if not isinstance(changes, Mapping):
+            raise InvalidRequest(f"plan request params must be a mapping, got {changes!r}")
+        params = (base or PlannerParams()).updated(changes)
+        return PlanRequest(pose("start_left"), pose("start_right"), pose("goal"), params, side,
+                           None if z is None else float(z))
+
+    @staticmethod
     def standing(start: Pose2D, goal: Pose2D, params: PlannerParams | None = None, **kw: object) -> PlanRequest:
         """A request from feet standing side by side (nominal width) around the stance centre `start`."""
         p = params or PlannerParams()
@@ -96,6 +130,11 @@ class Footstep:
     def normal(self) -> np.ndarray:
         """Unit normal of the surface under the sole [-]."""
         return self.pose[:3, 2]
+
+    def as_dict(self) -> dict[str, object]:
+        """Plain values: side "left"/"right", x, y, theta, pose as a 4x4 nested list."""
+        return {"side": self.side.name.lower(), "x": self.x, "y": self.y, "theta": self.theta,
+                "pose": self.pose.tolist()}
 
 
 class PlanStatus(StrEnum):
@@ -135,6 +174,15 @@ class PlanResult:
     reason: str
     stats: PlanStats
     start: tuple[Footstep, Footstep] | None = None
+
+    def as_dict(self) -> dict[str, object]:
+        """Plain values (str, float, int, lists) for a message: status, reason, steps, start, stats."""
+        return {
+            "status": self.status.value, "reason": self.reason,
+            "steps": [st.as_dict() for st in self.steps],
+            "start": [st.as_dict() for st in self.start] if self.start else None,
+            "stats": asdict(self.stats),
+        }
 
     @property
     def partial(self) -> bool:

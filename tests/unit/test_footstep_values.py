@@ -201,3 +201,27 @@ def test_params_updated_from_plain_values_validates_and_rejects_unknown_names() 
         p.updated({"dtheta": 0})
     with pytest.raises(InvalidParameter, match="outside"):
         p.updated({"successors": [[0.0, 0.0, 0.0]]})
+
+
+def test_request_from_plain_values_and_result_to_plain_values() -> None:
+    import json
+
+    from domain.footstep import terrain
+    from domain.footstep.perceiver import LocalPerceiver
+    from domain.footstep.planner import plan
+
+    d = {"start_left": [0, 0.1, 0], "start_right": [0, -0.1, 0], "goal": [1.5, 0.2, 0.3],
+         "first_swing": "right", "params": {"dx": 0.06, "time_budget": 20.0}}
+    req = PlanRequest.from_dict(d)
+    assert req.first_swing == Side.RIGHT and req.params.dx == 0.06 and req.goal.theta == 0.3
+    t = terrain.flat(seed=0)
+    out = plan(req, LocalPerceiver(t.points)).as_dict()
+    assert out["status"] == "reached" and out["steps"][0]["side"] == "right"
+    assert len(out["steps"][0]["pose"]) == 4 and "t_perception" in out["stats"]
+    json.dumps(out)  # plain types only
+    for bad, match in (({**d, "goal": [1, 2]}, "goal"), ({**d, "first_swing": "up"}, "first_swing"),
+                       ({**d, "extra": 1}, "unknown"), ({**d, "goal": [math.nan, 0, 0]}, "Pose2D.x")):
+        with pytest.raises(InvalidRequest, match=match):
+            PlanRequest.from_dict(bad)
+    with pytest.raises(InvalidParameter, match="dx"):
+        PlanRequest.from_dict({**d, "params": {"dx": -1}})
