@@ -22,7 +22,8 @@ class GridCache:
         self.dx, self.dy = float(dx), float(dy)
         self.k = max(1, round(2 * math.pi / dtheta))
         self.dtheta = 2 * math.pi / self.k
-        self._cells: set[int] = set()
+        self.cells: set[int] = set()
+        """The closed cells as packed keys (exposed so a hot loop can test membership directly)."""
 
     _OFF = 1 << 20
 
@@ -41,11 +42,11 @@ class GridCache:
         return (((((i << 21) | j) * self.k + k) << 1) | int(side > 0)).tolist()
 
     def __contains__(self, key: int) -> bool:
-        return key in self._cells
+        return key in self.cells
 
     def add(self, key: int) -> None:
         """Mark a cell closed."""
-        self._cells.add(key)
+        self.cells.add(key)
 
     def __len__(self) -> int:
-        return len(self._cells)
+        return len(self.cells)

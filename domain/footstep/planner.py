@@ -100,7 +100,7 @@ class _Search:
         self.nodes = _Nodes()
         self.accepted: dict[int, SupportCheck] = {}
         self.cache = GridCache(self.p.dx, self.p.dy, self.p.dtheta)
-        self.closed: set[int] = self.cache._cells
+        self.closed: set[int] = self.cache.cells
         self.rejected: set[int] = set()
         self.heap: list[tuple[float, int]] = []
         succ = self.p.successors
