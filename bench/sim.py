@@ -1,8 +1,10 @@
 """Benchmark of the simulated world: real-time factor alone and with sensors, cloud sizes and rates, CPU share.
 
 Run: .venv/bin/python bench/sim.py [--seconds S]. Prints one JSON object per line. The CPU share
-is process CPU time over wall time while stepping as fast as possible; paced at real time the
-sim needs 1/RTF of one core (`core_share_at_real_time`) of this machine's `cpus` cores.
+is process CPU time over wall time while stepping as fast as possible (below 1 when other
+processes compete for the cores); `rtf_per_cpu` is sim seconds per CPU second, the figure that
+does not depend on that contention; paced at real time the sim needs 1/rtf_per_cpu of one core
+(`core_share_at_real_time`) of this machine's `cpus` cores.
 """
 
 from __future__ import annotations
@@ -51,7 +53,8 @@ def _run(world: SimWorld, seconds: float, camera_hz: float = 0.0) -> dict:
         "wall_s": round(wall, 3),
         "rtf": round(rtf, 2),
         "cpu_over_wall": round(cpu / wall, 2),
-        "core_share_at_real_time": round(1.0 / rtf, 3),
+        "rtf_per_cpu": round(seconds / cpu, 2),
+        "core_share_at_real_time": round(cpu / seconds, 3),
         "cpus": os.cpu_count(),
         "fallen": world.truth().fallen,
     }

@@ -33,25 +33,22 @@ def read_proprio(
     """One noisy reading of the robot's own sensors (never ground truth of the world)."""
     n = len(index.joints)
     sd = data.sensordata
-    e = rng.standard_normal(3 * n + 3 + 3 + 3 + 6 * len(LIMBS))
+    block = _other_block(index)
+    e = rng.standard_normal(3 * n + block.size)
     q = sd[index.sensor_block("jpos")] + noise.q * e[:n]
     dq = sd[index.sensor_block("jvel")] + noise.dq * e[n : 2 * n]
     tau = sd[index.sensor_block("jtau")] + noise.tau * e[2 * n : 3 * n]
-    k = 3 * n
-    w, x, y, z = index.sensor(data, "imu:quat")
-    dquat = np.array([1.0, *(noise.orientation / 2.0 * e[k : k + 3])])
+    # block: IMU quaternion w x y z (4), gyro (3), accel (3), then force (3) and torque (3) per limb
+    other = sd[block] + _other_sigma(noise, len(LIMBS)) * e[3 * n :]
+    # the quaternion's slots carry no additive noise; their draws make a small rotation instead
     quat = np.zeros(4)
-    mujoco.mju_mulQuat(quat, np.array([w, x, y, z]), dquat)
+    small = np.array([1.0, *(noise.orientation / 2.0 * e[3 * n : 3 * n + 3])])
+    mujoco.mju_mulQuat(quat, sd[block[:4]], small)
     quat /= np.linalg.norm(quat)
-    gyro = index.sensor(data, "imu:gyro") + noise.gyro * e[k + 3 : k + 6]
-    accel = index.sensor(data, "imu:accel") + noise.accel * e[k + 6 : k + 9]
-    k += 9
     wrenches = {}
+    k = 10
     for limb in LIMBS:
-        wrenches[limb] = (
-            index.sensor(data, f"ft:{limb}:force") + noise.force * e[k : k + 3],
-            index.sensor(data, f"ft:{limb}:torque") + noise.torque * e[k + 3 : k + 6],
-        )
+        wrenches[limb] = (other[k : k + 3], other[k + 3 : k + 6])
         k += 6
     return ProprioReading(
         time_s=float(data.time),
@@ -59,7 +56,34 @@ def read_proprio(
         dq=dq,
         tau=tau,
         imu_orientation=np.array([quat[1], quat[2], quat[3], quat[0]]),
-        imu_gyro=gyro,
-        imu_accel=accel,
+        imu_gyro=other[4:7],
+        imu_accel=other[7:10],
         wrenches=wrenches,
+    )
+
+
+def _other_block(index: RobotIndex) -> np.ndarray:
+    """sensordata addresses of the IMU (quat, gyro, accel) and the F/T sensors, cached on the index."""
+    cache = index.__dict__.setdefault("_blocks", {})
+    if "_other" not in cache:
+        names = ["imu:quat", "imu:gyro", "imu:accel"]
+        names += [f"ft:{limb}:{kind}" for limb in LIMBS for kind in ("force", "torque")]
+        cache["_other"] = np.concatenate(
+            [
+                np.arange(index.sensors[m][0], index.sensors[m][0] + index.sensors[m][1])
+                for m in names
+            ]
+        )
+    return cache["_other"]
+
+
+def _other_sigma(noise: ProprioNoise, n_limbs: int) -> np.ndarray:
+    """Noise sigma of each entry of the IMU and F/T block (the quaternion gets its own below)."""
+    return np.concatenate(
+        [
+            np.zeros(4),
+            np.full(3, noise.gyro),
+            np.full(3, noise.accel),
+            np.tile(np.r_[np.full(3, noise.force), np.full(3, noise.torque)], n_limbs),
+        ]
     )

@@ -98,6 +98,8 @@ class ReferencePlayer:
     def __init__(self, initial: np.ndarray) -> None:
         self._hold = np.array(initial, dtype=float)
         self._segments: list[list[_Segment]] = [[] for _ in range(len(initial))]
+        self._idle_after = -math.inf
+        """From this time on every joint holds its last value (then `sample` is a copy)."""
 
     def command(self, now: float, columns: Sequence[int], traj: JointTrajectory) -> None:
         """Start `traj` (already validated) at time `now` [s] on the given joint columns."""
@@ -110,6 +112,7 @@ class ReferencePlayer:
                 t_prev, q_prev = now + float(t), float(q)
             self._hold[col] = q_now[col]
             self._segments[col] = segs
+        self._settle()
 
     def hold(self, now: float, columns: Sequence[int] | None = None) -> None:
         """Stop the given joints (all if None) where their reference is now."""
@@ -117,11 +120,17 @@ class ReferencePlayer:
         for col in range(len(self._hold)) if columns is None else columns:
             self._hold[col] = q_now[col]
             self._segments[col] = []
+        self._settle()
 
     def set(self, col: int, value: float) -> None:
         """Jump one joint's reference to `value` [rad] and hold it there."""
         self._hold[col] = value
         self._segments[col] = []
+        self._settle()
+
+    def _settle(self) -> None:
+        """Recompute when the last segment ends; past it, hold every joint at its final value."""
+        self._idle_after = self.end_time()
 
     def active(self, now: float) -> np.ndarray:
         """Mask of joints whose trajectory has not ended at `now`."""
@@ -134,6 +143,13 @@ class ReferencePlayer:
 
     def sample(self, now: float) -> tuple[np.ndarray, np.ndarray]:
         """Reference position [rad] and velocity [rad/s] of every joint at `now` [s]."""
+        if self._idle_after <= now:
+            if any(self._segments):  # every trajectory has ended: fold them into the hold values
+                for col, segs in enumerate(self._segments):
+                    if segs:
+                        self._hold[col] = segs[-1].q1
+                        self._segments[col] = []
+            return self._hold.copy(), np.zeros_like(self._hold)
         q = self._hold.copy()
         dq = np.zeros_like(q)
         for col, segs in enumerate(self._segments):
