@@ -226,9 +226,15 @@ def _solve_one(
 ) -> IkResult:
     hit = _target_in_body(s, arm, target) if s.ik.model.frames[hand].name == tool_frame(arm) else None
     if hit is not None:
+        distances = s.update(q_red, with_distances=True)
+        outcome = SolveOutcome(
+            q=q_red, evaluation=s.evaluate(q_red, hand, target, cons, distances), iterations=0,
+            converged=False, timed_out=False, blocked_by_collision=True, acceptable=False,
+        )
         return _result(
-            s, q_full_ref, None, Infeasibility.TARGET_IN_COLLISION,
-            f"target position lies inside {hit}", started, q_full_ref,
+            s, q_full_ref, outcome, Infeasibility.TARGET_IN_COLLISION,
+            f"target position lies inside {hit}; residual at the start "
+            f"{outcome.evaluation.position_error_m * 1e3:.1f} mm", started, q_full_ref,
         )
     frozen = None
     if not params.move_other_arm:

@@ -54,7 +54,7 @@ class IkParams:
     damping: float = 1e-3
     posture_gain: float = 0.05
     time_limit_s: float = 2.0
-    leg_weight: float = 10.0
+    leg_weight: float = 300.0
     torso_weight: float = 3.0
     move_other_arm: bool = False
 

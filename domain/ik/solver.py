@@ -105,6 +105,10 @@ class WholeBodySolver:
         self.data = self.model.createData()
         self.gdata = pin.GeometryData(ik_model.collision)
         self._active_pairs = -1
+        # pairs with a forearm or hand body: when one of these blocks, the target is behind/in the body
+        distal = ("arm_left_4", "arm_left_5", "arm_left_6", "arm_left_7", "wrist_", "gripper_")
+        distal += tuple(d.replace("left", "right") for d in distal[:4])
+        self._distal = [any(n.startswith(distal) for n in names) for names in ik_model.pair_names]
         self._jcom = np.zeros((3, self.model.nv))
         self._jcache = {}
         self._pair_joints = [
@@ -348,7 +352,7 @@ class WholeBodySolver:
                 if not violated:
                     break
                 active.extend(violated)
-            blocked = any(k >= 0 for k in active)
+            blocked = any(k >= 0 and self._distal[k] for k in active)
             balance_bound = any(k < 0 for k in active)
             peak = float(np.abs(dq).max())
             if peak > params.max_step_rad:

@@ -10,6 +10,7 @@ from ik_support import (
     POS_TOL_M,
     ROT_TOL_RAD,
     check_solution,
+    full_fk,
     pose_error,
     standing_q,
     tool_pose_full,
@@ -68,13 +69,26 @@ def test_forward_reach_uses_the_whole_body_and_keeps_balance() -> None:
     q0 = standing_q()
     start = frame_pose(q0, "left")
     target = pin.SE3(start.rotation, start.translation + np.array([0.35, -0.1, 0.3]))
-    params = IkParams(n_collision=30)
+    params = IkParams(n_collision=30, com_mode="hold")
     result = solve_reach(ReachProblem("left", target, q0), params)
     assert result.feasible, result.message
-    assert result.position_error_m <= params.position_tolerance_m
+    assert result.position_error_m <= params.accept_position_m
     moved = np.abs(result.q[7:19] - q0[7:19]).max()  # legs moved to hold the CoM
     assert moved > 1e-3
     check_solution(result.q, q0, params)
+    _, data = full_fk(result.q)
+    _, data0 = full_fk(q0)
+    assert np.linalg.norm(data.com[0][:2] - data0.com[0][:2]) < 2e-3  # CoM held
+
+
+def test_default_reach_keeps_the_legs_nearly_still() -> None:
+    q0 = standing_q()
+    start = frame_pose(q0, "left")
+    target = pin.SE3(start.rotation, start.translation + np.array([0.15, -0.05, 0.15]))
+    result = solve_reach(ReachProblem("left", target, q0), IkParams())
+    assert result.feasible
+    assert np.abs(result.q[7:19] - q0[7:19]).max() < 0.04
+    assert np.abs(result.q[:3] - q0[:3]).max() < 0.03
 
 
 def test_result_reports_iterations_time_and_closest_pair() -> None:
