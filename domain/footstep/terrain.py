@@ -189,11 +189,11 @@ def cluttered(length: float = 4.5, width: float = 2.5, holes: int = 10, boxes: i
     def height(px: np.ndarray, py: np.ndarray) -> np.ndarray:
         px, py = np.asarray(px, float), np.asarray(py, float)
         z = np.zeros(np.broadcast(px, py).shape)
-        for bx0, bx1, by0, by1, h in box_list:
-            inside = (px >= bx0) & (px <= bx1) & (py >= by0) & (py <= by1)
-            z = np.where(inside, np.maximum(z, h), z)
         for hx, hy, r in hole_list:
             z = np.where(np.hypot(px - hx, py - hy) < r, np.nan, z)
+        for bx0, bx1, by0, by1, h in box_list:  # a box may stand over a hole: its top is whole
+            inside = (px >= bx0) & (px <= bx1) & (py >= by0) & (py <= by1)
+            z = np.where(inside, np.fmax(z, h), z)
         return z
 
     x, y = _grid(x0, x1, y0, y1, spacing, rng, spacing / 4)
