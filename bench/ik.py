@@ -74,21 +74,24 @@ def reach_targets(q0: np.ndarray, n: int) -> list[tuple[str, pin.SE3]]:
 def bench_single(q0: np.ndarray, quick: bool) -> None:
     ik = load_ik_model()
     targets = reach_targets(q0, 20 if quick else 60)
-    for n in (0, 30, ik.n_pairs):
-        params = IkParams(n_collision=n)
+    variants = [(0, 300.0), (30, 300.0), (30, 30.0), (ik.n_pairs, 300.0)]
+    for n, leg_weight in variants:  # leg_weight 30: legs move freely, fewer iterations, more sway
+        params = IkParams(n_collision=n, leg_weight=leg_weight)
         solve_reach(ReachProblem(targets[0][0], targets[0][1], q0), params)  # warm caches
-        times, cpu, iters, feasible = [], [], [], 0
+        times, cpu, iters, feasible, sway = [], [], [], 0, []
         for arm, target in targets:
             c0 = time.process_time()
             r = solve_reach(ReachProblem(arm, target, q0), params)
             cpu.append((time.process_time() - c0) * 1e3)
             times.append(r.compute_time_s * 1e3)
             iters.append(r.iterations)
+            sway.append(float(np.linalg.norm(r.q[:2] - q0[:2])))
             feasible += r.feasible
         emit(
-            bench="single_waypoint_reach", n_collision=n, runs=len(targets), feasible=feasible,
+            bench="single_waypoint_reach", n_collision=n, leg_weight=leg_weight, runs=len(targets), feasible=feasible,
             p50_ms=pct(times, 50), p99_ms=pct(times, 99), cpu_p50_ms=pct(cpu, 50), cpu_p99_ms=pct(cpu, 99),
             mean_iterations=float(np.mean(iters)), max_iterations=int(np.max(iters)),
+            max_pelvis_sway_m=float(np.max(sway)),
             target_ms=5.0 if n == 30 else None,
         )
 
