@@ -223,3 +223,16 @@ def test_the_same_request_gives_the_same_plan_and_parameters_follow_the_request(
     again = plan(req_a, per)
     assert [(s.side, s.x, s.y, s.theta) for s in first.steps] == [(s.side, s.x, s.y, s.theta) for s in again.steps]
     assert np.array_equal(first.steps[-1].pose, again.steps[-1].pose)
+
+
+def test_a_goal_on_top_of_a_tall_block_is_never_reached_and_the_budget_holds() -> None:
+    t = terrain.flat(length=4.0, seed=11)
+    pts = t.points.copy()
+    on_block = (np.abs(pts[:, 0] - 2.5) < 0.5) & (np.abs(pts[:, 1]) < 0.5)
+    pts[on_block, 2] = 0.8  # a 0.8 m block; its top is standable but out of reach
+    params = PlannerParams(time_budget=0.3)
+    clock = StepClock(0.0005)
+    r = plan(PlanRequest.standing(Pose2D(0, 0, 0), Pose2D(2.5, 0, 0), params), LocalPerceiver(pts, params), clock)
+    assert r.status == PlanStatus.PARTIAL and "budget" in r.reason
+    assert r.stats.t_total < 0.3 + 0.05  # fake seconds: stopped at the first pop past the budget
+    assert all(abs(s.position[2]) < 0.05 for s in r.steps)
