@@ -2,7 +2,7 @@
 
 An actor is configured in `__init__` (no I/O), opens the bus and declares its keys in `setup`
 (failing fast), then reacts to messages, requests and timers until asked to stop, and undeclares
-everything in `shutdown`. Runtime state lives in `_rt_*` attributes, so subclasses may use any
+everything in `shutdown`. Runtime state and helpers live in `_rt_*` names, so subclasses may use any
 other names. Every handler runs on the actor's asyncio loop under a guard: a
 malformed message is logged and counted, a handler that raises is logged and counted, and
 neither stops the actor. Heavy work goes to a worker thread with `run_blocking`. The actor holds
@@ -49,7 +49,7 @@ class Actor:
         self.name = name
         self.bus_config = bus_config or BusConfig.from_env()
         self.params: dict[str, Any] = dict(self.DEFAULT_PARAMS)
-        rejected = self._merge_params(dict(params or {}))
+        rejected = self._rt_merge_params(dict(params or {}))
         if rejected:
             raise ActorError(f"actor {name}: bad parameters: {rejected}")
         self.state = "configured"
@@ -75,7 +75,7 @@ class Actor:
         The default accepts known names whose value has the default's type (int accepted for
         float) and stores them in `self.params`.
         """
-        return self._merge_params(values)
+        return self._rt_merge_params(values)
 
     # -- runtime API for subclasses --------------------------------------------------------------
     @property
@@ -104,7 +104,7 @@ class Actor:
         `message_type` on `topic`. latest_only: a slow handler sees only the newest sample."""
         sub = self.bus.subscribe(topic, latest_only=latest_only, capacity=capacity)
         self._rt_subscriptions.append(sub)
-        self.spawn(self._consume(sub, message_type, handler, with_key), name=f"sub:{topic}")
+        self.spawn(self._rt_consume(sub, message_type, handler, with_key), name=f"sub:{topic}")
         return sub
 
     def serve(self, topic: str, request_type: type[T], handler: Callable[[T], Awaitable[Any]]) -> None:
@@ -131,7 +131,7 @@ class Actor:
 
         def bad_request(reason: str) -> None:
             self.counters["malformed"] += 1
-            self._log_malformed(topic, reason)
+            self._rt_log_malformed(topic, reason)
 
         self.bus.serve(topic, guarded, on_bad_request=bad_request)
 
@@ -139,7 +139,7 @@ class Actor:
         """Call `handler()` every `period_s` seconds (no catch-up bursts after a slow call)."""
         if period_s <= 0:
             raise ActorError(f"timer period must be positive, got {period_s}")
-        self.spawn(self._tick(period_s, handler, name), name=name)
+        self.spawn(self._rt_tick(period_s, handler, name), name=name)
 
     async def request(self, topic: str, msg: Any, timeout: float = 2.0, expected: type[T] | None = None) -> T:
         """Send a request and await its reply (see Bus.request for the errors raised)."""
@@ -154,7 +154,7 @@ class Actor:
         task = asyncio.ensure_future(coro)
         task.set_name(f"{self.name}:{name}")
         self._rt_tasks.add(task)
-        task.add_done_callback(self._task_done)
+        task.add_done_callback(self._rt_task_done)
         return task
 
     def request_stop(self) -> None:
@@ -174,43 +174,43 @@ class Actor:
             health = bus.publisher(K.HEALTH.format(actor=self.name))
             param_state = bus.publisher(K.PARAM_STATE.format(actor=self.name))
             try:
-                self.subscribe(K.PARAM.format(actor=self.name), ParamUpdate, lambda m: self._apply(m, param_state))
+                self.subscribe(K.PARAM.format(actor=self.name), ParamUpdate, lambda m: self._rt_apply(m, param_state))
                 await self.setup()
             except Exception:
                 self.state = "failed"
                 self.log.exception("actor_setup_failed")
-                health.put(self._health())
+                health.put(self._rt_health())
                 raise
             bus.declare_token(K.ALIVE.format(actor=self.name))
             self.state = "running"
             self.log.info("actor_running")
-            self.every(self.health_period_s, lambda: health.put(self._health()), name="health")
-            health.put(self._health())
+            self.every(self.health_period_s, lambda: health.put(self._rt_health()), name="health")
+            health.put(self._rt_health())
             await self._rt_stop.wait()
             self.state = "stopping"
             self.log.info("actor_stopping")
-            await self._cancel_tasks()
+            await self._rt_cancel_tasks()
             try:
                 await self.shutdown()
             except Exception:
                 self.log.exception("actor_shutdown_failed")
             self.state = "stopped"
-            health.put(self._health())
+            health.put(self._rt_health())
         self._rt_bus = None
         self.log.info("actor_stopped", counters=dict(self.counters))
 
     # -- internals -------------------------------------------------------------------------------
-    async def _consume(self, sub: Subscription, message_type: type, handler: Handler, with_key: bool) -> None:
+    async def _rt_consume(self, sub: Subscription, message_type: type, handler: Handler, with_key: bool) -> None:
         async for received in sub:
-            await self._deliver(received, message_type, handler, with_key)
+            await self._rt_deliver(received, message_type, handler, with_key)
 
-    async def _deliver(self, received: Received, message_type: type, handler: Handler, with_key: bool) -> None:
+    async def _rt_deliver(self, received: Received, message_type: type, handler: Handler, with_key: bool) -> None:
         self.counters["received"] += 1
         try:
             msg = received.decode(message_type)
         except CodecError as exc:
             self.counters["malformed"] += 1
-            self._log_malformed(received.key, str(exc))
+            self._rt_log_malformed(received.key, str(exc))
             return
         try:
             result = handler(received.key, msg) if with_key else handler(msg)
@@ -222,7 +222,7 @@ class Actor:
         else:
             self.counters["handled"] += 1
 
-    async def _tick(self, period_s: float, handler: Callable[[], Awaitable[None] | None], name: str) -> None:
+    async def _rt_tick(self, period_s: float, handler: Callable[[], Awaitable[None] | None], name: str) -> None:
         loop = asyncio.get_running_loop()
         next_time = loop.time()
         while True:
@@ -239,7 +239,7 @@ class Actor:
                 next_time = now
             await asyncio.sleep(next_time - now)
 
-    def _apply(self, update: ParamUpdate, state_publisher: Publisher) -> None:
+    def _rt_apply(self, update: ParamUpdate, state_publisher: Publisher) -> None:
         rejected = self.on_params(dict(update.values))
         if rejected:
             self.counters["params_rejected"] += len(rejected)
@@ -249,7 +249,7 @@ class Actor:
             self.log.info("params_changed", changed={k: self.params.get(k) for k in accepted}, source=update.source)
         state_publisher.put(ParamState(stamp=wall_stamp(), actor=self.name, values=dict(self.params), rejected=rejected))
 
-    def _merge_params(self, values: dict[str, Any]) -> dict[str, str]:
+    def _rt_merge_params(self, values: dict[str, Any]) -> dict[str, str]:
         rejected: dict[str, str] = {}
         for key, value in values.items():
             if key not in self.DEFAULT_PARAMS:
@@ -262,7 +262,7 @@ class Actor:
             self.params[key] = float(value) if isinstance(default, float) else value
         return rejected
 
-    def _health(self) -> ActorHealth:
+    def _rt_health(self) -> ActorHealth:
         counters = dict(self.counters)
         counters["dropped"] = sum(sub.inbox.dropped for sub in self._rt_subscriptions)
         counters["published"] = sum(pub.published for pub in self._rt_publishers)
@@ -275,12 +275,12 @@ class Actor:
             counters=counters,
         )
 
-    def _log_malformed(self, key: str, reason: str) -> None:
+    def _rt_log_malformed(self, key: str, reason: str) -> None:
         count = self.counters["malformed"]
         if count <= 10 or count % 100 == 0:
             self.log.warning("malformed_message", key=key, error=reason, malformed_total=count)
 
-    def _task_done(self, task: asyncio.Task[Any]) -> None:
+    def _rt_task_done(self, task: asyncio.Task[Any]) -> None:
         self._rt_tasks.discard(task)
         if task.cancelled():
             return
@@ -289,7 +289,7 @@ class Actor:
             self.counters["task_errors"] += 1
             self.log.error("task_crashed", task=task.get_name(), error=f"{type(exc).__name__}: {exc}")
 
-    async def _cancel_tasks(self) -> None:
+    async def _rt_cancel_tasks(self) -> None:
         for sub in self._rt_subscriptions:
             sub.close()
         tasks = list(self._rt_tasks)

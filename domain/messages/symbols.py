@@ -16,7 +16,8 @@ from domain.messages.stamp import Stamp
 @dataclass(frozen=True)
 class SymbolState:
     """Every ground atom ("(on plastic_bottle table)") with its truth value and the robot time it
-    was last sensed [s]; `changed` lists the atoms that changed in this update."""
+    was last sensed [s] (NaN: never sensed, the value is the problem's initial one); `changed`
+    lists the atoms that changed in this update."""
 
     stamp: Stamp
     atoms: tuple[str, ...]
@@ -29,7 +30,8 @@ class SymbolState:
         object.__setattr__(self, "changed", tuple(self.changed))
         n = len(self.atoms)
         object.__setattr__(self, "values", frozen_array(self.values, np.bool_, (n,), "SymbolState.values"))
-        object.__setattr__(self, "sensed_time_s", frozen_array(self.sensed_time_s, np.float64, (n,), "SymbolState.sensed_time_s"))
+        object.__setattr__(self, "sensed_time_s", frozen_array(self.sensed_time_s, np.float64, (n,), "SymbolState.sensed_time_s",
+                                        finite=False))
         if not set(self.changed) <= set(self.atoms):
             raise InvalidValue("SymbolState.changed names atoms that are not in SymbolState.atoms")
 

@@ -48,16 +48,19 @@ async def client(router: Bus, endpoint: str) -> AsyncIterator[Bus]:
 class ActorProcesses:
     """Starts `python -m <module>` actor processes and stops every one of them at the end."""
 
-    def __init__(self, endpoint: str) -> None:
+    def __init__(self, endpoint: str, log_dir: Path) -> None:
         self.endpoint = endpoint
+        self.log_dir = log_dir
         self.processes: list[subprocess.Popen[bytes]] = []
 
     def start(self, module: str, name: str, params: str = "{}") -> subprocess.Popen[bytes]:
         env = {**os.environ, "HYOKA_ZENOH_CONNECT": self.endpoint, "HYOKA_ZENOH_MODE": "peer", "HYOKA_ZENOH_LISTEN": ""}
+        log = open(self.log_dir / f"{name}.log", "ab")  # noqa: SIM115 (closed with the process)
         proc = subprocess.Popen(
             [sys.executable, "-m", module, "--name", name, "--params", params],
-            cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+            cwd=REPO, env=env, stdout=subprocess.DEVNULL, stderr=log,
         )
+        log.close()
         self.processes.append(proc)
         return proc
 
@@ -74,12 +77,16 @@ class ActorProcesses:
 
 
 @pytest.fixture
-def actors(endpoint: str) -> Iterator[ActorProcesses]:
-    procs = ActorProcesses(endpoint)
+def actors(endpoint: str, tmp_path: Path) -> Iterator[ActorProcesses]:
+    """Actor processes whose JSON logs go to tmp_path/<name>.log (printed when a test fails)."""
+    procs = ActorProcesses(endpoint, tmp_path)
     try:
         yield procs
     finally:
         procs.stop_all()
+        for log in sorted(tmp_path.glob("*.log")):
+            tail = log.read_text(errors="replace").splitlines()[-15:]
+            print(f"--- {log.name} (last lines)", *tail, sep="\n")
 
 
 async def wait_alive(bus: Bus, name: str, timeout: float = 15.0) -> None:

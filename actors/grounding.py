@@ -1,0 +1,125 @@
+"""The symbol-grounding actor: keeps every ground atom of the task's PDDL domain true to the
+sensors (thesis Fig. 6.2, Fig. 6.20 step 1) and publishes the symbolic state on symbol/state.
+
+Inputs: tracked objects (percept/object/<name>), joint states (gripper closure, hand positions by
+forward kinematics from the estimated base pose on state/odometry), and the wrist force sensors
+(held load = |f| - |f| of the empty hand, measured at start). Rules: `domain.grounding`.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+
+from actors.base import Actor
+from actors.runner import main_for
+from bus import keys as K
+from bus.session import wall_stamp
+from domain.grounding.grounder import HandObservation, ItemObservation, Observation, SymbolGrounder
+from domain.grounding.rules import RuleParams
+from domain.grounding.world import tea_world
+from domain.messages import JointState, ObjectPose, PoseStamped, SymbolState, Wrench
+from domain.robot import talos
+from domain.robot.kinematics import configuration, hand_positions
+from domain.robot.model import load_talos
+from domain.task.model import load_task
+
+PDDL_DIR = Path(__file__).resolve().parents[1] / "pddl"
+GRIPPER_CLOSED_RAD = -0.959931088597
+BASELINE_SAMPLES = 20
+
+
+class GroundingActor(Actor):
+    """Publishes SymbolState on symbol/state at `rate_hz` when something changed, and every
+    `heartbeat_s` regardless."""
+
+    DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {
+        "domain": "tea/domain.pddl",
+        "problem": "tea/problem.pddl",
+        "rate_hz": 20.0,
+        "heartbeat_s": 1.0,
+        "confirm": 2,
+        "z_tolerance_m": 0.03,
+        "pour_change_n": 1.0,
+    }
+
+    async def setup(self) -> None:
+        model = load_task((PDDL_DIR / self.params["domain"]).read_text(), (PDDL_DIR / self.params["problem"]).read_text())
+        self.atoms = model.all_atoms()
+        rules = RuleParams(z_tolerance_m=float(self.params["z_tolerance_m"]), pour_change_n=float(self.params["pour_change_n"]))
+        self.grounder = SymbolGrounder(tea_world(), self.atoms, model.init, rules, int(self.params["confirm"]))
+        self.robot = await self.run_blocking(load_talos)
+        self.items: dict[str, ItemObservation] = {}
+        self.joints: JointState | None = None
+        self.base: PoseStamped | None = None
+        self.wrist_norm: dict[str, float] = {}
+        self.baseline: dict[str, list[float]] = {"left": [], "right": []}
+        self.last_publish = -math.inf
+        self.pending_changes: set[str] = set()
+        self._out = self.publisher(K.SYMBOL_STATE)
+        self.subscribe(K.OBJECT_POSE.format(name="*"), ObjectPose, self._on_object, capacity=256)
+        self.subscribe(K.SENSOR_JOINT_STATE, JointState, self._on_joints, latest_only=True)
+        self.subscribe(K.ODOMETRY, PoseStamped, self._on_base, latest_only=True)
+        for side in ("left", "right"):
+            self.subscribe(K.SENSOR_WRENCH.format(limb=f"{side}_wrist"), Wrench, self._on_wrench, latest_only=True)
+        self.every(1.0 / float(self.params["rate_hz"]), self._tick, name="ground")
+
+    def _on_object(self, pose: ObjectPose) -> None:
+        self.items[pose.name] = ItemObservation(np.asarray(pose.pose.position), pose.state != "lost")
+
+    def _on_joints(self, joints: JointState) -> None:
+        self.joints = joints
+
+    def _on_base(self, base: PoseStamped) -> None:
+        self.base = base
+
+    def _on_wrench(self, wrench: Wrench) -> None:
+        side = wrench.limb.split("_")[0]
+        norm = float(np.linalg.norm(wrench.force))
+        self.wrist_norm[side] = norm
+        if len(self.baseline[side]) < BASELINE_SAMPLES:
+            self.baseline[side].append(norm)
+
+    def _hands(self) -> dict[str, HandObservation]:
+        if self.joints is None or self.base is None:
+            return {}
+        q = configuration(self.robot, self.joints.names, self.joints.position,
+                          self.base.pose.position, self.base.pose.orientation)
+        positions = hand_positions(self.robot, q)
+        index = {name: i for i, name in enumerate(self.joints.names)}
+        hands = {}
+        for arm, side in tea_world().arms.items():
+            if side not in self.wrist_norm or len(self.baseline[side]) < BASELINE_SAMPLES:
+                continue
+            grip = self.joints.position[index[talos.GRIPPER_JOINTS[side]]] if talos.GRIPPER_JOINTS[side] in index else 0.0
+            closed = float(np.clip(grip / GRIPPER_CLOSED_RAD, 0.0, 1.0))
+            load = max(0.0, self.wrist_norm[side] - float(np.mean(self.baseline[side])))
+            hands[arm] = HandObservation(positions[side], closed, load)
+        return hands
+
+    def _tick(self) -> None:
+        now = self.joints.stamp.robot_time_s if self.joints else wall_stamp().robot_time_s
+        changed = self.grounder.update(Observation(now, dict(self.items), self._hands()))
+        self.pending_changes.update(map(str, changed))
+        wall = wall_stamp().wall_time_s
+        if self.pending_changes or wall - self.last_publish >= float(self.params["heartbeat_s"]):
+            state = self.grounder.state
+            self._out.put(SymbolState(
+                stamp=wall_stamp(now),
+                atoms=tuple(map(str, self.atoms)),
+                values=np.array([a in state for a in self.atoms]),
+                sensed_time_s=np.array([self.grounder.sensed_time(a) for a in self.atoms]),
+                changed=tuple(sorted(self.pending_changes)),
+            ))
+            if self.pending_changes:
+                self.log.info("symbols_changed", changed=sorted(self.pending_changes), time_s=now)
+                self.counters["symbol_changes"] += len(self.pending_changes)
+            self.pending_changes.clear()
+            self.last_publish = wall
+
+
+if __name__ == "__main__":
+    main_for(GroundingActor)
