@@ -7,7 +7,8 @@ frames from a head camera about 1 m away; domain/tracking/synthetic.py):
   particles per-frame time and error vs particle count 100..2000 (KLD off, as thesis 5.7.3)
   d_voxel   per-frame time and error vs reference voxel size 0.005..0.03 m
   threads   1 vs 2 worker threads
-  accuracy  6-DoF RMS error per object (bottle, box, door handle), defaults and fixed 500
+  accuracy  6-DoF RMS error per object (bottle, box, door handle), defaults and fixed 500,
+            with and without back-face culling (viewpoint given)
   stable    compute time per frame in Stable vs Tracking (change detection on)
   models    fitted time and error models of d_voxel and of the particle count (eq. 7.14-7.15)
 
@@ -42,13 +43,13 @@ def emit(row: dict) -> None:
     print(json.dumps(row), flush=True)
 
 
-def run(seq: Sequence, params: TrackerParams, seed: int = 2) -> dict:
+def run(seq: Sequence, params: TrackerParams, seed: int = 2, cull: bool = True) -> dict:
     ref = reference_from_shapes(seq.obj.shapes, 0.004, seq.name)
     tr = ObjectTracker(ref, seq.frames[0].truth_pose, params, np.random.default_rng(seed))
     err, rot, times, cpu, states, parts = [], [], [], [], [], []
     for f in seq.frames:
         c0 = time.process_time()
-        e = tr.update(f.xyz, f.rgb, f.stamp)
+        e = tr.update(f.xyz, f.rgb, f.stamp, viewpoint=seq.viewpoint if cull else None)
         cpu.append(time.process_time() - c0)
         d = e.pose - f.truth_pose
         d[3:] = wrap_angle(d[3:])
@@ -99,13 +100,67 @@ def voxel_for_points(seq: Sequence, target: int) -> float:
     return round(float(best[1]), 4)
 
 
+def sim_row(frames: int) -> dict:
+    """The tracker on the simulator's depth camera (sim/): TALOS looks at the table bottle, slid 10 cm."""
+    from domain.tracking.cluster import reference_from_first_view
+    from domain.tracking.planes import PlaneQuery, choose_plane, segment_planes
+    from domain.tracking.shapes import Cylinder, Paint
+    from sim.scenes import catalog
+    from sim.world import SimWorld
+
+    def cloud(img):
+        t = img.camera_in_base
+        return (img.points.astype(np.float64) @ t[:3, :3].T + t[:3, 3]).astype(np.float32), img.colors
+
+    w = SimWorld("table", seed=0, robot_start=(-0.4, 0.0, 0.0))
+    end = w.command_trajectory(["head_1_joint", "head_2_joint"], [1.0], [[0.75, 0.24]])
+    while w.time < end + 0.2:
+        w.step(50)
+    xyz, rgb = cloud(w.depth_camera())
+    top = choose_plane(segment_planes(xyz), PlaneQuery(direction=(0, 0, 1), area=0.66))
+    _, pose0 = reference_from_first_view(xyz, rgb, top, name="plastic_bottle")
+    ref = reference_from_shapes(
+        (Cylinder(catalog.BOTTLE_RADIUS_M, catalog.BOTTLE_HALF_HEIGHT_M, Paint((0.2, 0.8, 0.9))),), 0.004
+    )
+    tr = ObjectTracker(ref, pose0, TrackerParams(), np.random.default_rng(0), frame="base_link",
+                       initial_spread=np.array([0.015, 0.015, 0.015, 0.05, 0.05, 0.05]))
+    errs, tilts, cpu, wall, npts, states = [], [], [], [], [], []
+    for k in range(frames):
+        if 30 <= k < 55:
+            w.disturb("slide", object="plastic_bottle", dx=0.0, dy=-0.004)
+        w.step(17)
+        xyz, rgb = cloud(w.depth_camera())
+        c0 = time.process_time()
+        e = tr.update(xyz, rgb, w.time, frame="base_link")
+        cpu.append(time.process_time() - c0)
+        wall.append(e.compute_time)
+        npts.append(len(xyz))
+        states.append(e.state)
+        truth = np.linalg.inv(w.truth().base.matrix()) @ w.truth().objects["plastic_bottle"].matrix()
+        errs.append(np.linalg.norm(e.pose[:3] - truth[:3, 3]))
+        axis = euler_to_matrix(e.pose[3:])[:, 2]
+        tilts.append(float(np.degrees(np.arccos(np.clip(abs(axis @ truth[:3, 2]), 0, 1)))))
+    tracking = np.array([s is TrackState.TRACKING for s in states])
+    e15 = np.array(errs[15:])
+    return {
+        "ref_points": tr.reference_points, "frame_points": int(np.mean(npts)), "frames": frames,
+        "ms_median": round(float(np.median(np.array(wall)[tracking])) * 1e3, 2),
+        "cpu_ms_median": round(float(np.median(np.array(cpu)[tracking])) * 1e3, 2),
+        "rms_t_mm_after_15": round(float(np.sqrt(np.mean(e15**2))) * 1e3, 2),
+        "max_t_mm_after_15": round(float(e15.max()) * 1e3, 2),
+        "rms_tilt_deg": round(float(np.sqrt(np.mean(np.square(tilts[15:])))), 2),
+        "yaw": "not observable (one-colour cylinder)",
+        "stable_share": round(float(np.mean([s is TrackState.STABLE for s in states])), 3),
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="short sequences, fewer variants")
     args = ap.parse_args()
     seqs = {name: make(np.random.default_rng(11)) for name, make in SEQUENCES.items()}
     if args.quick:
-        seqs = {k: Sequence(s.name, s.obj, s.frames[:60], s.moving[:60]) for k, s in seqs.items()}
+        seqs = {k: Sequence(s.name, s.obj, s.frames[:60], s.moving[:60], viewpoint=s.viewpoint) for k, s in seqs.items()}
     bottle = seqs["bottle"]
     d200 = voxel_for_points(bottle, 200)
     fixed = dict(kld=False, change_detection=False)
@@ -137,17 +192,24 @@ def main() -> None:
 
     for name, seq in seqs.items():
         dv = voxel_for_points(seq, 200)
-        for label, params in (
-            ("defaults", TrackerParams()),
-            ("fixed500_ref200", TrackerParams(max_particles=500, d_voxel=dv, **fixed)),
+        for label, params, cull in (
+            ("defaults", TrackerParams(), True),
+            ("fixed500_ref200", TrackerParams(max_particles=500, d_voxel=dv, **fixed), True),
+            ("fixed500_ref200_no_culling", TrackerParams(max_particles=500, d_voxel=dv, **fixed), False),
         ):
-            r = run(seq, params)
+            r = run(seq, params, cull=cull)
             emit({"row": "accuracy", "object": name, "variant": label, "d_voxel": params.d_voxel,
-                  "yaw_observable": seq.yaw_observable, **r})
+                  "back_face_culling": cull, **r})
 
     for name, seq in seqs.items():
         r_on = run(seq, TrackerParams(max_particles=500, d_voxel=d200, kld=False))
         emit({"row": "stable", "object": name, "particles": 500, "change_detection": True, **r_on})
+
+    try:
+        emit({"row": "sim", "object": "plastic_bottle", "source": "sim.world.SimWorld.depth_camera",
+              **sim_row(60 if args.quick else 110)})
+    except ImportError as exc:  # the sim layer is optional for this benchmark
+        emit({"row": "sim", "skipped": str(exc)})
 
     # fitted models (thesis Fig. 5.25 forms) and the quality-time table of eq. 7.14-7.15
     d = np.array([r[0] for r in fit_rows])

@@ -22,11 +22,14 @@ class ReferenceModel:
         points: (N, 3) float64 positions in the object frame [m].
         colours: (N, 3) float32 unit RGB.
         name: object name (for messages).
+        normals: optional (N, 3) outward unit normals in the object frame; with them, and a
+            viewpoint given to `ObjectTracker.update`, points facing away are not matched.
     """
 
     points: NDArray[np.float64]
     colours: NDArray[np.float32]
     name: str = "object"
+    normals: NDArray[np.float64] | None = None
 
     def __post_init__(self) -> None:
         pts = np.asarray(self.points, dtype=np.float64)
@@ -39,6 +42,16 @@ class ReferenceModel:
                 f"reference {self.name!r} has {len(pts)} points, needs >= {MIN_REFERENCE_POINTS}"
             )
         col = as_unit_rgb(self.colours, len(pts), f"reference {self.name!r} colours")
+        if self.normals is not None:
+            nrm = np.asarray(self.normals, dtype=np.float64)
+            if nrm.shape != pts.shape or not np.all(np.isfinite(nrm)):
+                raise InvalidCloud(f"reference {self.name!r}: normals must be finite {pts.shape}")
+            length = np.linalg.norm(nrm, axis=1, keepdims=True)
+            if np.any(length < 1e-9):
+                raise InvalidCloud(f"reference {self.name!r}: normals must be non-zero")
+            nrm = nrm / length
+            nrm.setflags(write=False)
+            object.__setattr__(self, "normals", nrm)
         pts.setflags(write=False)
         col.setflags(write=False)
         object.__setattr__(self, "points", pts)
@@ -52,12 +65,11 @@ class ReferenceModel:
 
 def reference_from_shapes(shapes: list[Shape] | tuple[Shape, ...], spacing: float = 0.004,
                           name: str = "object") -> ReferenceModel:
-    """Reference from the object's geometry: its whole surface sampled every `spacing` [m].
-
-    The shapes' poses are in the object frame.
+    """Reference from the object's geometry: its whole surface sampled every `spacing` [m], with
+    outward normals. The shapes' poses are in the object frame.
     """
-    pts, cols = sample_surface(shapes, spacing)
-    return ReferenceModel(pts, cols, name)
+    pts, cols, nrm = sample_surface(shapes, spacing)
+    return ReferenceModel(pts, cols, name, nrm)
 
 
 def reference_from_cloud(

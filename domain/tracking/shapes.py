@@ -55,10 +55,15 @@ class Box:
         hit = (tmax >= tmin) & (tmin > 1e-9)
         return np.where(hit, tmin, np.inf)
 
-    def sample_local(self, spacing: float) -> NDArray[np.float64]:
-        """Points on the surface on a grid of about `spacing` [m]."""
+    def contains(self, p: NDArray[np.floating], margin: float = 0.0) -> NDArray[np.bool_]:
+        """Whether parent-frame points (N, 3) are strictly inside the box shrunk by -margin [m]."""
+        local = (p - self.pose[:3, 3]) @ self.pose[:3, :3]
+        return np.all(np.abs(local) < np.asarray(self.half) + margin, axis=1)
+
+    def sample_local(self, spacing: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Points on the surface on a grid of about `spacing` [m], and their outward normals."""
         h = np.asarray(self.half)
-        pts = []
+        pts, nrm = [], []
         for axis in range(3):
             u, v = [a for a in range(3) if a != axis]
             nu = max(int(np.ceil(2 * h[u] / spacing)), 1)
@@ -72,7 +77,10 @@ class Box:
                 p[:, v] = vv.ravel()
                 p[:, axis] = sign * h[axis]
                 pts.append(p)
-        return np.concatenate(pts)
+                n = np.zeros_like(p)
+                n[:, axis] = sign
+                nrm.append(n)
+        return np.concatenate(pts), np.concatenate(nrm)
 
 
 @dataclass(frozen=True)
@@ -104,8 +112,14 @@ class Cylinder:
                 best = np.minimum(best, np.where(ok, tc, np.inf))
         return best
 
-    def sample_local(self, spacing: float) -> NDArray[np.float64]:
-        """Points on side and caps on a grid of about `spacing` [m]."""
+    def contains(self, p: NDArray[np.floating], margin: float = 0.0) -> NDArray[np.bool_]:
+        """Whether parent-frame points (N, 3) are strictly inside the cylinder grown by margin [m]."""
+        local = (p - self.pose[:3, 3]) @ self.pose[:3, :3]
+        radial = np.hypot(local[:, 0], local[:, 1]) < self.radius + margin
+        return radial & (np.abs(local[:, 2]) < self.half_height + margin)
+
+    def sample_local(self, spacing: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Points on side and caps on a grid of about `spacing` [m], and their outward normals."""
         r, hh = self.radius, self.half_height
         na = max(int(np.ceil(2 * np.pi * r / spacing)), 3)
         nz = max(int(np.ceil(2 * hh / spacing)), 1)
@@ -118,7 +132,9 @@ class Cylinder:
         inside = gx**2 + gy**2 <= r * r
         disc = np.stack([gx[inside], gy[inside]], axis=1)
         caps = [np.c_[disc, np.full(len(disc), z)] for z in (-hh, hh)]
-        return np.concatenate([side, *caps])
+        side_n = np.c_[side[:, :2] / r, np.zeros(len(side))]
+        caps_n = [np.tile([0.0, 0.0, np.sign(z)], (len(disc), 1)) for z in (-hh, hh)]
+        return np.concatenate([side, *caps]), np.concatenate([side_n, *caps_n])
 
 
 Shape = Box | Cylinder
@@ -131,13 +147,26 @@ def transform_points(t: NDArray[np.floating], p: NDArray[np.floating]) -> NDArra
 
 def sample_surface(
     shapes: list[Shape] | tuple[Shape, ...], spacing: float
-) -> tuple[NDArray[np.float64], NDArray[np.float32]]:
-    """Surface points (in the shapes' parent frame) and unit RGB colours of a union of shapes."""
+) -> tuple[NDArray[np.float64], NDArray[np.float32], NDArray[np.float64]]:
+    """Surface points (in the shapes' parent frame), unit RGB colours and outward unit normals
+    of a union of shapes; points inside another shape of the union are left out."""
     if spacing <= 0.0:
         raise TrackingError(f"surface sampling spacing must be > 0 m, got {spacing}")
-    pts, cols = [], []
+    pts, cols, nrms = [], [], []
     for s in shapes:
-        local = s.sample_local(spacing)
+        local, n = s.sample_local(spacing)
         pts.append(transform_points(s.pose, local))
         cols.append(s.paint.colour(local))
-    return np.concatenate(pts), np.concatenate(cols)
+        nrms.append(n @ s.pose[:3, :3].T)
+    keep = []
+    for i, p in enumerate(pts):
+        inside = np.zeros(len(p), dtype=bool)
+        for j, other in enumerate(shapes):
+            if j != i:
+                inside |= other.contains(p, margin=-1e-9)
+        keep.append(~inside)
+    return (
+        np.concatenate([p[k] for p, k in zip(pts, keep, strict=True)]),
+        np.concatenate([c[k] for c, k in zip(cols, keep, strict=True)]),
+        np.concatenate([n[k] for n, k in zip(nrms, keep, strict=True)]),
+    )

@@ -118,6 +118,7 @@ class Sequence:
     frames: tuple[Frame, ...]
     moving: NDArray[np.bool_]
     yaw_observable: bool = True
+    viewpoint: tuple[float, float, float] | None = None
 
 
 def smoothstep(u: NDArray[np.floating] | float) -> NDArray[np.float64]:
@@ -169,7 +170,7 @@ def _sequence(
         xyz, rgb, label = render(camera, placed, rng)
         frames.append(Frame(t, xyz, rgb, truth, label))
         moving.append(mv)
-    return Sequence(name, obj, tuple(frames), np.array(moving), yaw_observable)
+    return Sequence(name, obj, tuple(frames), np.array(moving), yaw_observable, camera.position)
 
 
 def bottle_slide_lift(rng: np.random.Generator, fps: float = 30.0, camera: Camera = HEAD_CAMERA) -> Sequence:

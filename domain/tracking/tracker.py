@@ -89,6 +89,7 @@ class ObjectTracker:
         self._last_stamp: float | None = None
         self._history: deque[tuple[float, NDArray[np.float64]]] = deque()
         self._unsupported = 0
+        self._viewpoint: NDArray[np.float64] | None = None
         self._wake = 0
         self._support = 0.0
         self._last_good = mean.copy()
@@ -138,15 +139,30 @@ class ObjectTracker:
                 f"{p.d_voxel} m downsampling, needs >= {p.min_reference_points}"
             )
         self._ref = pts.astype(np.float32)
+        self._ref_normals: NDArray[np.float32] | None = None
+        if self._reference.normals is not None:
+            _, nrm = voxel_downsample(self._reference.points, self._reference.normals.astype(np.float32), p.d_voxel)
+            length = np.linalg.norm(nrm, axis=1, keepdims=True)
+            # cells holding opposite faces average to ~0: such points are always matched
+            self._ref_normals = np.where(length > 0.3, nrm / np.maximum(length, 1e-9), 0.0).astype(np.float32)
+            self._ref_nr = np.where(length[:, 0] > 0.3, np.einsum("ij,ij->i", self._ref_normals, self._ref), -1.0).astype(np.float32)
         lo, hi = pts.min(axis=0), pts.max(axis=0)
         self._ref_centre, self._ref_half = (lo + hi) / 2.0, (hi - lo) / 2.0
         self._ref_hsv = hsv_cone(col)
 
     # ------------------------------------------------------------------ the step
     def update(
-        self, xyz: NDArray[np.floating], rgb: NDArray, stamp: float, frame: str | None = None
+        self,
+        xyz: NDArray[np.floating],
+        rgb: NDArray,
+        stamp: float,
+        frame: str | None = None,
+        viewpoint: NDArray[np.floating] | None = None,
     ) -> TrackEstimate:
         """Track the object in one cloud (N, 3) [m] with colours (N, 3) taken at stamp [s].
+
+        viewpoint: the sensor origin (3,) [m] in the tracker's frame; with a reference that has
+        normals, reference points facing away from it are left out of the matching.
 
         Raises InvalidCloud (shape/dtype), FrameMismatch (frame given and not the tracker's) or
         StampError (NaN or not increasing). NaN/inf points are dropped; an empty cloud is an
@@ -154,6 +170,12 @@ class ObjectTracker:
         """
         t0 = self._clock()
         xyz, col = self._validate(xyz, rgb, stamp, frame)
+        self._viewpoint = None
+        if viewpoint is not None:
+            vp = np.asarray(viewpoint, dtype=np.float64)
+            if vp.shape != (3,) or not np.all(np.isfinite(vp)):
+                raise InvalidCloud(f"viewpoint must be a finite (3,) position, got {vp.shape}")
+            self._viewpoint = vp
         p = self._params
         dt = 0.0 if self._last_stamp is None else stamp - self._last_stamp
         self._last_stamp = stamp
@@ -286,6 +308,10 @@ class ObjectTracker:
         alpha, beta = np.float32(p.alpha), np.float32(p.beta)
         use_colour = beta > 0.0 and len(roi_hsv) > 0
         roi_c = [np.ascontiguousarray(roi_hsv[:, c]) for c in range(3)] if use_colour else []
+        cull = self._viewpoint is not None and self._ref_normals is not None
+        if cull:
+            # viewpoint in each hypothesis' object frame: R^T (v - t), (M, 3)
+            vo = np.einsum("mji,mj->mi", rot, self._viewpoint - states[:, :3]).astype(np.float32)
 
         def chunk(lo: int, hi: int) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
             ref = self._ref[lo:hi]
@@ -298,6 +324,12 @@ class ObjectTracker:
                 coords.append(c)
             d2, nn = index.query_soa(*coords)
             inl = d2 <= thr2
+            if cull:
+                nrm = self._ref_normals[lo:hi]
+                facing = np.multiply.outer(nrm[:, 0], vo[:, 0])
+                facing += np.multiply.outer(nrm[:, 1], vo[:, 1])
+                facing += np.multiply.outer(nrm[:, 2], vo[:, 2])
+                inl &= facing > self._ref_nr[lo:hi, None]
             den = d2 * alpha
             den += np.float32(1.0)
             if use_colour:

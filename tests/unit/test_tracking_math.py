@@ -176,3 +176,32 @@ def test_change_detector_ignores_noise_and_sees_a_moved_object() -> None:
     assert det.changed(plane + rng.normal(0, 0.0015, plane.shape)).sum() == 0
     bump = plane[:50] + [0.0, 0.0, 0.03]
     assert det.changed(bump).all()
+
+
+def test_shape_samples_have_outward_unit_normals_and_skip_hidden_overlaps() -> None:
+    from domain.tracking.shapes import Box, Cylinder, Paint, sample_surface
+    from domain.tracking.synthetic import HANDLE
+
+    paint = Paint((0.5, 0.5, 0.5))
+    for shape in (Box((0.05, 0.02, 0.03), paint), Cylinder(0.03, 0.1, paint)):
+        pts, _, nrm = sample_surface((shape,), 0.004)
+        assert np.allclose(np.linalg.norm(nrm, axis=1), 1.0)
+        # outward: stepping along the normal leaves the shape, stepping against it enters
+        assert not shape.contains(pts + 0.002 * nrm).any()
+        assert shape.contains(pts - 0.002 * nrm).all()
+    pts, _, _ = sample_surface(HANDLE.shapes, 0.004)
+    for s in HANDLE.shapes:
+        assert not s.contains(pts, margin=-1e-6).any()
+
+
+def test_reference_normals_are_validated() -> None:
+    from domain.tracking import InvalidCloud, ReferenceModel
+
+    pts = np.random.default_rng(0).random((20, 3))
+    col = np.zeros((20, 3), np.uint8)
+    ok = ReferenceModel(pts, col, normals=np.tile([0.0, 0.0, 2.0], (20, 1)))
+    assert ok.normals is not None and np.allclose(ok.normals[:, 2], 1.0)
+    with pytest.raises(InvalidCloud, match="normals"):
+        ReferenceModel(pts, col, normals=np.zeros((20, 3)))
+    with pytest.raises(InvalidCloud, match="normals"):
+        ReferenceModel(pts, col, normals=np.ones((19, 3)))
