@@ -110,13 +110,13 @@ def sim_row(frames: int) -> dict:
 
     def cloud(img):
         t = img.camera_in_base
-        return (img.points.astype(np.float64) @ t[:3, :3].T + t[:3, 3]).astype(np.float32), img.colors
+        return (img.points.astype(np.float64) @ t[:3, :3].T + t[:3, 3]).astype(np.float32), img.colors, t[:3, 3]
 
     w = SimWorld("table", seed=0, robot_start=(-0.4, 0.0, 0.0))
     end = w.command_trajectory(["head_1_joint", "head_2_joint"], [1.0], [[0.75, 0.24]])
     while w.time < end + 0.2:
         w.step(50)
-    xyz, rgb = cloud(w.depth_camera())
+    xyz, rgb, _ = cloud(w.depth_camera())
     top = choose_plane(segment_planes(xyz), PlaneQuery(direction=(0, 0, 1), area=0.66))
     _, pose0 = reference_from_first_view(xyz, rgb, top, name="plastic_bottle")
     ref = reference_from_shapes(
@@ -129,9 +129,9 @@ def sim_row(frames: int) -> dict:
         if 30 <= k < 55:
             w.disturb("slide", object="plastic_bottle", dx=0.0, dy=-0.004)
         w.step(17)
-        xyz, rgb = cloud(w.depth_camera())
+        xyz, rgb, origin = cloud(w.depth_camera())
         c0 = time.process_time()
-        e = tr.update(xyz, rgb, w.time, frame="base_link")
+        e = tr.update(xyz, rgb, w.time, frame="base_link", viewpoint=origin)
         cpu.append(time.process_time() - c0)
         wall.append(e.compute_time)
         npts.append(len(xyz))

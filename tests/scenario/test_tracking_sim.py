@@ -23,9 +23,9 @@ catalog = pytest.importorskip("sim.scenes.catalog")
 STEPS_PER_FRAME = 17  # 34 ms of sim time at the 2 ms step: about 30 frames per second
 
 
-def cloud_in_base(img) -> tuple[np.ndarray, np.ndarray]:
+def cloud_in_base(img) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     t = img.camera_in_base
-    return (img.points.astype(np.float64) @ t[:3, :3].T + t[:3, 3]).astype(np.float32), img.colors
+    return (img.points.astype(np.float64) @ t[:3, :3].T + t[:3, 3]).astype(np.float32), img.colors, t[:3, 3]
 
 
 def truth_in_base(world, name: str) -> np.ndarray:
@@ -39,7 +39,7 @@ def test_tracks_the_sim_bottle_while_it_is_slid() -> None:
     end = w.command_trajectory(["head_1_joint", "head_2_joint"], [1.0], [[0.75, 0.24]])
     while w.time < end + 0.2:
         w.step(50)
-    xyz, rgb = cloud_in_base(w.depth_camera())
+    xyz, rgb, _ = cloud_in_base(w.depth_camera())
     top = choose_plane(segment_planes(xyz), PlaneQuery(direction=(0, 0, 1), area=0.66))
     _, pose0 = reference_from_first_view(xyz, rgb, top, name="plastic_bottle")
     cyan = (0.2, 0.8, 0.9)  # the bottle geom's rgba in the scene catalog (object geometry)
@@ -53,8 +53,8 @@ def test_tracks_the_sim_bottle_while_it_is_slid() -> None:
         if 30 <= k < 55:  # slid 4 mm a frame: 10 cm towards the robot's right
             w.disturb("slide", object="plastic_bottle", dx=0.0, dy=-0.004)
         w.step(STEPS_PER_FRAME)
-        xyz, rgb = cloud_in_base(w.depth_camera())
-        e = tracker.update(xyz, rgb, w.time, frame="base_link")
+        xyz, rgb, origin = cloud_in_base(w.depth_camera())  # origin: the camera in base_link
+        e = tracker.update(xyz, rgb, w.time, frame="base_link", viewpoint=origin)
         truth = truth_in_base(w, "plastic_bottle")
         pos_err.append(np.linalg.norm(e.pose[:3] - truth[:3, 3]))
         axis = euler_to_matrix(e.pose[3:])[:, 2]
