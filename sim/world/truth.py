@@ -56,8 +56,8 @@ class Contact:
 
 @dataclass(frozen=True)
 class GroundTruth:
-    """The world as it really is at `time_s` [s]: robot base pose and velocity (linear [m/s],
-    angular [rad/s], world frame), named object poses, robot frames (soles, hands, sensors),
+    """The world as it really is at `time_s` [s]: robot base pose and velocity (the free joint's:
+    linear [m/s] in the world frame, angular [rad/s] in the base frame), named object poses, robot frames (soles, hands, sensors),
     hinge angles [rad] of doors/handles/valves, masses [kg] of movable objects, contacts, and
     whether the robot has fallen (base below 0.6 m or tilted over 45 deg)."""
 
