@@ -51,7 +51,7 @@ class IkParams:
     com_margin_m: float = 0.02
     com_mode: str = "interval"
     max_step_rad: float = 0.5
-    damping: float = 1e-3
+    damping: float = 1e-4
     posture_gain: float = 0.05
     time_limit_s: float = 2.0
     leg_weight: float = 300.0

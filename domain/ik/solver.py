@@ -81,6 +81,8 @@ class SolveOutcome:
     balance_bound: bool = False
 
 
+_GJK_GUESS = np.array([1.0, 0.0, 0.0])
+_SUPPORT_GUESS = np.zeros(2, dtype=np.int32)
 EXACT_DAMPING = 1e-10
 """Regularisation of the hard levels' pseudo-inverse (keeps it defined when rows are dependent)."""
 
@@ -157,6 +159,15 @@ class WholeBodySolver:
                 self.gdata.activateCollisionPair(k)
             self._active_pairs = n
         return n
+
+    def reset_distance_guesses(self, n: int) -> None:
+        """Reset coal's warm-start guesses of the first n pairs, so that a solve does not depend on
+        earlier calls (GJK warm starts halve the distance cost, but make results history-dependent)."""
+        requests = self.gdata.distanceRequests
+        for k in range(n):
+            request = requests[k]
+            request.cached_gjk_guess = _GJK_GUESS
+            request.cached_support_func_guess = _SUPPORT_GUESS
 
     def update(self, q: np.ndarray, with_distances: bool) -> np.ndarray:
         """Kinematics, Jacobians and (optionally) the distances of the active pairs at q."""
@@ -239,7 +250,7 @@ class WholeBodySolver:
         """
         model = self.model
         nv = model.nv
-        self.set_pairs(params.n_collision)
+        self.reset_distance_guesses(self.set_pairs(params.n_collision))
         safe = params.margin_m + DAMPER_BUFFER_M
         q = q0.copy()
         prev_grad: np.ndarray | None = None
