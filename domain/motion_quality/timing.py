@@ -69,3 +69,11 @@ def time_trajectory(
     xs, vs, acc = spline(times), spline(times, 1), spline(times, 2)
     qs = np.array([pin.integrate(model, wp[0], xi) for xi in xs])
     return TimedTrajectory(times=times, q=qs, v=vs, a=acc)
+
+
+def plan_duration(
+    model: pin.Model, q_start: np.ndarray, waypoints: np.ndarray, speed_fraction: float
+) -> float:
+    """Execution time [s] of moving from `q_start` through the waypoints at `speed_fraction` of the joint limits."""
+    wp = np.vstack([np.asarray(q_start, dtype=float)[None, :], np.asarray(waypoints, dtype=float)])
+    return float(segment_durations(model, wp, speed_fraction).sum())

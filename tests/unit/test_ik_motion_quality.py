@@ -169,3 +169,14 @@ def test_measured_planning_table() -> None:
     q = {(m.n_collision, m.n_traj): m.quality for m in ms}
     assert q[(0, 5)] == 0.0 and q[(10, 6)] == pytest.approx(10 / 883 / 15, rel=1e-6)
     assert len(table.frontier) >= 1
+
+
+def test_plan_duration_adds_the_approach_segment(door_waypoints: np.ndarray) -> None:
+    from domain.motion_quality.timing import plan_duration, segment_durations
+
+    model = load_talos().model
+    q0 = standing_q()
+    total = plan_duration(model, q0, door_waypoints, 0.5)
+    path_only = segment_durations(model, door_waypoints, 0.5).sum()
+    assert total > path_only
+    assert plan_duration(model, q0, door_waypoints, 0.25) == pytest.approx(2 * total)
