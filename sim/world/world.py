@@ -31,7 +31,7 @@ from sim.sensors.health import HealthModel, HealthParams, HealthReading
 from sim.sensors.laser import LaserConfig, RollingLaser, ScanLine
 from sim.sensors.proprio import ProprioNoise, read_proprio
 from sim.world.disturbance import DISTURBANCE_KINDS, DisturbanceAck
-from sim.world.trajectory import ReferencePlayer, validate_trajectory
+from sim.world.trajectory import JointTrajectory, ReferencePlayer, validate_trajectory
 from sim.world.truth import BodyPose, Contact, GroundTruth
 
 GRIPPER_OPEN_RAD = 0.0
@@ -245,6 +245,19 @@ class SimWorld:
     def reference(self) -> np.ndarray:
         """The commanded posture reference now [rad] (ACTUATED_JOINTS order)."""
         return self._player.sample(self.time)[0]
+
+    def check_trajectory(
+        self,
+        joints: Sequence[str],
+        times: Sequence[float],
+        positions: Sequence[Sequence[float]] | np.ndarray,
+    ) -> JointTrajectory:
+        """Validate a trajectory against this robot without commanding it (for callers that hand
+        it to another controller, e.g. the walking controller's own arm player); raises
+        UnknownName or BadCommand naming the fault."""
+        return validate_trajectory(
+            joints, times, positions, self.index.joints, self.index.lower, self.index.upper
+        )
 
     def command_trajectory(
         self,

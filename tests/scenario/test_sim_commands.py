@@ -133,3 +133,12 @@ def test_leg_servo_damping_follows_the_active_controller() -> None:
     world.set_controller(None)
     assert np.allclose(world.model.actuator_biasprm[legs, 2], -world.standing.leg_servo_damping)
     assert world.model.actuator_biasprm[arm, 2] == 0.0
+
+
+def test_check_trajectory_validates_without_commanding(world: SimWorld) -> None:
+    before = world.reference()
+    traj = world.check_trajectory(["head_2_joint"], [1.0], [[0.3]])
+    assert traj.joints == ("head_2_joint",)
+    with pytest.raises(BadCommand, match="outside its limits"):
+        world.check_trajectory(["head_2_joint"], [1.0], [[3.0]])
+    assert np.array_equal(world.reference(), before)
