@@ -46,10 +46,12 @@ def _arm_chain_joints(model: pin.Model, arm: str) -> set[int]:
 
 
 def _resolve_frame(ik: IkModel, arm: str, frame: str) -> int:
-    if arm not in ARMS:
+    if not isinstance(arm, str) or arm not in ARMS:
         raise _Answer(Infeasibility.UNKNOWN_ARM, f"unknown arm {arm!r}; expected one of {ARMS}")
+    if not isinstance(frame, str):
+        raise _Answer(Infeasibility.UNKNOWN_FRAME, f"frame must be a name, got {type(frame).__name__}")
     name = tool_frame(arm) if frame == "tool" else frame
-    if not isinstance(name, str) or not ik.model.existFrame(name):
+    if not ik.model.existFrame(name):
         raise _Answer(Infeasibility.UNKNOWN_FRAME, f"unknown frame {frame!r}")
     fid = int(ik.model.getFrameId(name))
     if ik.model.frames[fid].parentJoint not in _arm_chain_joints(ik.model, arm):
@@ -69,7 +71,10 @@ def _check_target(target: object, name: str) -> pin.SE3:
 
 
 def _check_q(ik: IkModel, q_init: object) -> np.ndarray:
-    q = np.asarray(q_init, dtype=float) if isinstance(q_init, (np.ndarray, list, tuple)) else None
+    try:
+        q = np.asarray(q_init, dtype=float) if isinstance(q_init, (np.ndarray, list, tuple)) else None
+    except (TypeError, ValueError):
+        q = None
     if q is None or q.shape != (ik.full.nq,):
         shape = getattr(q, "shape", type(q_init).__name__)
         raise _Answer(Infeasibility.INVALID_INPUT, f"q_init must have shape ({ik.full.nq},), got {shape}")
@@ -268,7 +273,10 @@ def solve_reach(problem: ReachProblem, params: IkParams | None = None) -> IkResu
         hand, q_full = _prepare(s.ik, problem.arm, problem.frame, problem.q_init)
         target = _check_target(problem.target, "target")
     except _Answer as answer:
-        fallback = np.asarray(problem.q_init, dtype=float) if np.size(problem.q_init) == s.ik.full.nq else np.zeros(s.ik.full.nq)
+        try:
+            fallback = _check_q(s.ik, problem.q_init)
+        except _Answer:
+            fallback = np.full(s.ik.full.nq, np.nan)  # no valid configuration to give back
         return _result(s, fallback, None, answer.reason, answer.message, started, fallback)
     q_red = _clip_to_limits(s.ik, s.ik.reduce(q_full))
     cons = _constraints(s, q_red, params)

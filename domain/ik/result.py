@@ -27,7 +27,8 @@ class IkResult:
 
     feasible: all tasks met within tolerance and every constraint held.
     reason / message: None and "" when feasible, else why not (message is for people).
-    q: best full configuration found (free flyer + joints, full-model order) [m, rad].
+    q: best full configuration found (free flyer + joints, full-model order) [m, rad]; q_init
+        for answers given before iterating, all NaN when q_init itself was malformed.
     position_error_m / rotation_error_rad: hand residual at q [m], [rad].
     feet_error_m: largest sole displacement at q (translation [m] or rotation [rad]).
     com_margin_m: distance of the CoM inside the support polygon, negative outside [m].

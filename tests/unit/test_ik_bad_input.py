@@ -7,6 +7,8 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from ik_support import standing_q
 
 from domain.ik import (
@@ -139,3 +141,21 @@ def test_unreachable_trajectory_stops_at_first_bad_waypoint() -> None:
 def test_bad_params_raise_naming_the_field(kwargs: dict) -> None:
     with pytest.raises(IkInputError, match=next(iter(kwargs))):
         IkParams(**kwargs)
+
+
+junk = st.one_of(
+    st.none(),
+    st.integers(),
+    st.text(max_size=5),
+    st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=60),
+    st.builds(lambda a: np.array(a), st.lists(st.floats(allow_nan=True), min_size=51, max_size=51)),
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(arm=st.one_of(st.sampled_from(["left", "right"]), junk), target=junk, q=junk, frame=st.one_of(st.just("tool"), junk))
+def test_no_exception_escapes_for_junk_input(arm, target, q, frame) -> None:
+    r = solve_reach(ReachProblem(arm, target, q, frame=frame))  # type: ignore[arg-type]
+    assert not r.feasible and r.reason is not None and r.message
+    t = solve_trajectory(TrajectoryProblem(arm, target, q, frame=frame))  # type: ignore[arg-type]
+    assert not t.feasible and t.reason is not None
