@@ -218,6 +218,64 @@ def scaling(repeat: int) -> None:
              ratio=round(sep["t_total"] / col["t_total"], 1))
 
 
+def index_comparison(repeat: int) -> None:
+    """The 2-D grid index against a kd-tree per query, for the planner's two questions: the points around
+    a footstep (candidate extraction) and whether each sole sample has a point within dr (support)."""
+    from scipy.spatial import cKDTree
+
+    from domain.footstep.geometry import SOLE_SAMPLES_LOCAL, Plane, sole_pose
+
+    t = TERRAINS["stairs"]()
+    rng = np.random.default_rng(0)
+    params = PlannerParams()
+    poses = np.column_stack((rng.uniform(0, 3.5, 2000), rng.uniform(-1, 1, 2000), rng.uniform(-np.pi, np.pi, 2000)))
+    reach = float(np.hypot(0.105, 0.065) + params.support_radius)
+    out: dict[str, list[float]] = {k: [] for k in ("grid_build", "kdtree_build", "grid_gather", "kdtree_gather",
+                                                    "grid_support", "kdtree_support", "grid_full_check")}
+    for _ in range(repeat):
+        c = time.perf_counter()
+        per = LocalPerceiver(t.points, params)
+        out["grid_build"].append(time.perf_counter() - c)  # kd-tree build: 3-D and 2-D trees below
+        c = time.perf_counter()
+        tree = cKDTree(t.points)
+        tree2 = cKDTree(t.points[:, :2])
+        out["kdtree_build"].append(time.perf_counter() - c)
+        c = time.perf_counter()
+        fps = [per.footprint(x, y, th) for x, y, th in poses]
+        out["grid_gather"].append((time.perf_counter() - c) / len(poses))
+        c = time.perf_counter()
+        for x, y, th in poses:
+            cand = t.points[tree2.query_ball_point((x, y), reach, p=np.inf)]  # the same xy box
+            cs, sn = np.cos(th), np.sin(th)
+            lx = cs * (cand[:, 0] - x) + sn * (cand[:, 1] - y)
+            ly = cs * (cand[:, 1] - y) - sn * (cand[:, 0] - x)
+            _ = cand[(np.abs(lx) <= 0.105 + 0.03) & (np.abs(ly) <= 0.065 + 0.03)]
+        out["kdtree_gather"].append((time.perf_counter() - c) / len(poses))
+        planes = [Plane.horizontal(float(t.height(np.array(x), np.array(y)))) for x, y, _ in poses]
+        c = time.perf_counter()
+        for fp, pl in zip(fps, planes, strict=True):
+            pose = sole_pose(fp.x, fp.y, fp.theta, pl)
+            q = SOLE_SAMPLES_LOCAL @ pose[:3, :3].T + pose[:3, 3]
+            d2 = ((fp.points[:, None, :] - q[None]) ** 2).sum(axis=2)
+            _ = (d2 < params.support_radius**2).any(axis=0).all()
+        out["grid_support"].append((time.perf_counter() - c) / len(poses))
+        c = time.perf_counter()
+        for fp, pl in zip(fps, planes, strict=True):
+            per.check(fp, pl)
+        out["grid_full_check"].append((time.perf_counter() - c) / len(poses))
+        c = time.perf_counter()
+        for (x, y, th), pl in zip(poses, planes, strict=True):
+            pose = sole_pose(x, y, th, pl)
+            q = SOLE_SAMPLES_LOCAL @ pose[:3, :3].T + pose[:3, 3]
+            d, _ = tree.query(q, distance_upper_bound=params.support_radius)
+            _ = np.isfinite(d).all()
+        out["kdtree_support"].append((time.perf_counter() - c) / len(poses))
+    emit(table="index", points=len(t.points), queries=len(poses),
+         note="support = is each of the 5 sole samples within dr of a point (grid: against the gathered "
+              "footprint points); grid_full_check = the planner's check (support, clearance, surface fit)",
+         **{f"t_{k}": round(statistics.median(v), 7) for k, v in out.items()})
+
+
 def heightmap(repeat: int) -> None:
     t = terrain.stairs(n_steps=5, riser=0.13, tread=0.28, run_up=0.8, landing=1.2, width=4.0, spacing=0.01)
     rng = np.random.default_rng(0)
@@ -257,6 +315,7 @@ def main() -> None:
         return
     sweep(max(1, args.repeat // 2))
     scaling(args.repeat)
+    index_comparison(args.repeat)
     heightmap(args.repeat)
 
 
