@@ -1,0 +1,1 @@
+"""Turning raw sensor clouds into perception inputs: frames, crops, accumulation."""
