@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from domain.errors import DomainError
 from domain.tracking import (
@@ -134,3 +136,25 @@ def test_set_params_takes_effect_and_rejects_tiny_references(scene: dict) -> Non
     assert tr.update(xyz, rgb, 0.1).particles == 250
     with pytest.raises(TinyReference):
         tr.set_params(tr.params.with_changes(d_voxel=0.2, min_reference_points=50))
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.integers(min_value=0, max_value=400),
+    st.floats(min_value=0.0, max_value=1.0),
+    st.integers(min_value=0, max_value=2**31 - 1),
+)
+def test_any_cloud_gives_an_estimate_that_is_finite_or_flagged_lost(n: int, nan_share: float, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    tr = tracker(np.r_[0.0, 0.0, 0.85, 0, 0, 0], lost_frames=2, max_particles=200, min_particles=50)
+    for k in range(4):
+        xyz = (rng.normal([0, 0, 0.85], 0.1, (n, 3))).astype(np.float32)
+        xyz[rng.random(n) < nan_share] = np.nan
+        e = tr.update(xyz, rng.integers(0, 256, (n, 3), dtype=np.uint8), float(k))
+        assert np.all(np.isfinite(e.pose))
+        assert e.state in (TrackState.TRACKING, TrackState.STABLE, TrackState.LOST)
+        if e.confident:
+            assert np.all(np.isfinite(e.covariance))
+        else:
+            assert np.all(np.isinf(np.diag(e.covariance)))
+        assert 0.0 <= e.support <= 1.0
