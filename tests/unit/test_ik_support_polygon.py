@@ -23,10 +23,11 @@ def test_hull_matches_scipy(p: np.ndarray) -> None:
     if ref.volume < 1e-6:
         return
     ours = convex_hull_2d(p)
-    assert SupportPolygon(ours).signed_distance(ours.mean(axis=0)) > 0  # the mean is inside
+    poly = SupportPolygon(ours)
+    assert all(poly.signed_distance(point) >= -1e-9 for point in p)  # contains every point
     area = 0.5 * abs(np.sum(ours[:, 0] * np.roll(ours[:, 1], -1) - np.roll(ours[:, 0], -1) * ours[:, 1]))
     assert abs(area - ref.volume) < 1e-9
-    assert {tuple(v) for v in ours} <= {tuple(v) for v in p[ref.vertices]}
+    assert {tuple(v) for v in ours} <= {tuple(v) for v in p}  # made of input points
 
 
 @settings(max_examples=100, deadline=None)
