@@ -89,7 +89,12 @@ def test_gripper_side_is_checked_and_gripper_moves(world: SimWorld) -> None:
     col = world.index.joint_index(talos.GRIPPER_JOINTS["right"])
     end = world.gripper("right", close=True)
     world.run(end - world.time + 0.3)
-    assert world.proprio().q[col] < -0.8  # closed on nothing: all the way
+    q_grip = world.proprio().q[col]
+    assert q_grip < -0.8  # closed on nothing: all the way
+    m, d = world.model, world.data  # the URDF's mimic fingers follow through equality constraints
+    for name, sign in (("inner_double", 1.0), ("fingertip_1", -1.0), ("fingertip_3", -1.0)):
+        j = m.joint(f"gripper_right_{name}_joint").id
+        assert d.qpos[m.jnt_qposadr[j]] == pytest.approx(sign * q_grip, abs=0.02), name
     end = world.gripper("right", close=False)
     world.run(end - world.time + 0.3)
     assert world.proprio().q[col] > -0.05
