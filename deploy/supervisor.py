@@ -41,6 +41,8 @@ class ActorProcess:
     last_exit_code: int | None = None
     alive: bool = False
     alive_since: float | None = None
+    ever_alive: bool = False
+    alive_lost_at: float | None = None
     health: ActorHealth | None = None
     log_file: IO[bytes] | None = field(default=None, repr=False)
 
@@ -157,6 +159,8 @@ class Supervisor:
         record.started_at = time.monotonic()
         record.alive = False
         record.alive_since = None
+        record.ever_alive = False
+        record.alive_lost_at = None
         self.log.info("actor_started", actor=spec.name, pid=record.process.pid, restarts=record.restarts)
 
     async def _keep_running(self, record: ActorProcess) -> None:
@@ -211,7 +215,10 @@ class Supervisor:
             if record is None:
                 continue
             record.alive = alive and record.running
-            record.alive_since = time.monotonic() if record.alive else None
+            now = time.monotonic()
+            record.alive_since = now if record.alive else None
+            record.ever_alive = record.ever_alive or record.alive
+            record.alive_lost_at = None if record.alive else now
             self.log.info("actor_liveliness", actor=name, alive=alive)
 
     async def _collect_health(self, sub) -> None:  # type: ignore[no-untyped-def]
@@ -231,19 +238,29 @@ class Supervisor:
             await asyncio.sleep(1.0)
 
     async def _watchdog(self) -> None:
-        """Kill a running actor whose liveliness token is absent longer than the grace period."""
+        """Kill a running actor that never declared its liveliness token within the start-up
+        timeout, or whose token has been gone longer than the grace period (a hung actor)."""
         grace = self.system.liveliness_grace_s
+        startup = self.system.startup_timeout_s
         while True:
             await asyncio.sleep(0.25)
             if self._stopping:
                 return
             now = time.monotonic()
             for record in self.actors.values():
-                if record.running and not record.alive and now - record.started_at > grace and record.process:
-                    self.log.error("actor_not_alive", actor=record.spec.name, pid=record.process.pid, grace_s=grace)
+                if not (record.running and record.process) or record.alive:
+                    continue
+                never = not record.ever_alive and now - record.started_at > startup
+                lost = record.ever_alive and record.alive_lost_at is not None and now - record.alive_lost_at > grace
+                if never or lost:
+                    self.log.error("actor_not_alive", actor=record.spec.name, pid=record.process.pid,
+                                   reason="never became alive" if never else "liveliness lost",
+                                   limit_s=startup if never else grace)
                     with contextlib.suppress(ProcessLookupError):
                         record.process.kill()
                     record.started_at = now  # do not kill twice while it dies
+                    record.alive_lost_at = None
+                    record.ever_alive = False
 
 
 def _connectable(listen: tuple[str, ...]) -> tuple[str, ...]:

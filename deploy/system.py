@@ -36,6 +36,7 @@ class SystemDescription:
     actors: tuple[ActorSpec, ...]
     restart: RestartPolicy = RestartPolicy()
     liveliness_grace_s: float = 5.0
+    startup_timeout_s: float = 60.0
 
     def actor(self, name: str) -> ActorSpec:
         for spec in self.actors:
@@ -77,6 +78,7 @@ def parse_system(data: dict[str, Any], source: str = "<dict>") -> SystemDescript
             actors=tuple(actors),
             restart=restart,
             liveliness_grace_s=float(data.get("supervisor", {}).get("liveliness_grace_s", 5.0)),
+            startup_timeout_s=float(data.get("supervisor", {}).get("startup_timeout_s", 60.0)),
         )
     except SystemFileError as exc:
         raise SystemFileError(f"{source}: {exc}") from None

@@ -111,8 +111,8 @@ class SymbolGrounder:
                 self._load_at_grasp.pop((arm, item), None)
         for atom in self.atoms:
             if atom.predicate == "handempty" and atom.args[0] in obs.hands:
-                hand = obs.hands[atom.args[0]]
-                out[atom] = not grasped.get(atom.args[0]) and hand.load_n < p.min_load_n
+                # empty = holding none of the items it could see (wrist noise alone never fills it)
+                out[atom] = not grasped.get(atom.args[0])
         for atom in self.atoms:
             if atom.predicate != "poured":
                 continue
