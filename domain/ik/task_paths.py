@@ -32,14 +32,15 @@ def door_opening_path(
     hinge_point: np.ndarray,
     lever_turn_rad: float = 0.5,
     open_angle_rad: float = 0.25,
+    push: bool = False,
 ) -> PathSequence:
-    """Door opening by pulling (thesis Fig. 7.14): turn the lever, then pull the door open on its arc.
+    """Door opening (thesis Fig. 7.14): turn the lever, then pull (or push) the door open on its arc.
 
     grasp: tool pose on the lever [m, rad]; lever_pivot: a point of the lever's rotation axis [m];
-    door_normal: unit vector from the door towards the robot (the pull side); the lever turns
-    about it (downwards), the door about the vertical axis through `hinge_point` [m].
+    door_normal: unit vector from the door towards the robot; the lever turns about it
+    (downwards), the door about the vertical axis through `hinge_point` [m].
     The rotation senses are chosen from the geometry: the lever's grasp point goes down and the
-    handle moves towards the robot.
+    handle moves towards the robot (pull door) or away from it (`push=True`, as at the DRC).
     """
     normal = np.asarray(door_normal, dtype=float)
     if normal.shape != (3,) or not np.isfinite(normal).all() or np.linalg.norm(normal) < 1e-9:
@@ -53,9 +54,11 @@ def door_opening_path(
     turn = ArcPath(grasp, pivot, normal * down_sign, abs(lever_turn_rad))
     turned = turn.pose(1.0)
     back = ArcPath(turned, pivot, normal * down_sign, -abs(lever_turn_rad))
-    # door: rotate about +-z through the hinge so that the handle moves towards the robot
+    # door: rotate about +-z through the hinge so that the handle moves towards (away from) the robot
     radius = grasp.translation - hinge
     pull_sign = 1.0 if np.cross(UP, radius) @ normal > 0 else -1.0
+    if push:
+        pull_sign = -pull_sign
     opened = ArcPath(back.pose(1.0), hinge, UP * pull_sign, abs(open_angle_rad))
     return PathSequence((turn, back, opened))
 

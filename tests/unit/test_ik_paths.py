@@ -62,6 +62,16 @@ def test_door_path_turns_lever_down_then_pulls_towards_robot() -> None:
     assert abs(np.linalg.norm(end[:2] - [0.5, -0.45]) - 0.75) < 1e-9
 
 
+def test_push_door_moves_the_handle_away() -> None:
+    grasp = pin.SE3(np.eye(3), np.array([1.5, -0.35, 1.0]))
+    path = door_opening_path(
+        grasp, np.array([1.5, -0.35, 1.0]), np.array([-1.0, 0, 0]), np.array([1.5, 0.45, 1.0]), push=True
+    )
+    end = path.pose(1.0).translation
+    assert end[0] > 1.5 + 0.1  # pushed away from the robot (+x)
+    assert abs(np.linalg.norm(end[:2] - [1.5, 0.45]) - 0.8) < 1e-9
+
+
 def test_bad_paths_raise() -> None:
     good = pin.SE3.Identity()
     with pytest.raises(IkInputError):

@@ -163,3 +163,12 @@ def test_unreachable_target_gives_no_stand() -> None:
     plan = plan_stand_location("left", [high], np.zeros(2), search=StanceSearch(bearings=3, yaw_offsets_rad=(0.0,)))
     assert not plan.feasible and plan.stand is None and "none of" in plan.message
     assert all(c.reason for c in plan.candidates)
+
+
+def test_stand_location_for_a_push_door_like_the_sim_scene() -> None:
+    """The sim's door: wall 1.5 m ahead, hinge on the left edge, lever at y = -0.35, opening away."""
+    handle = DoorHandle(pin.SE3(DOOR_AXES, np.array([1.45, -0.35, 1.0])), length_m=0.13, hinge_offset_m=0.8)
+    grasp = grasp_candidates(handle, np.zeros(2))[0]
+    path = door_opening_path(grasp.tool, handle.pose.translation, handle.door_normal, handle.hinge_point, push=True)
+    plan = plan_stand_location("right", [grasp.tool], np.zeros(2), path=path, search=StanceSearch(bearings=3))
+    assert plan.feasible and plan.stand.x < 1.45 - 0.3
