@@ -36,13 +36,15 @@ class Support(IntEnum):
 
 @dataclass(frozen=True)
 class Footprint:
-    """Cloud points around one 2-D footstep: world xyz [m] and sole-frame xy [m] (fine-filtered)."""
+    """Cloud points around one 2-D footstep: world xyz [m], sole-frame xy [m] (fine-filtered: the sole
+    rectangle grown by dr), the mask of those under the sole itself, and any extra columns."""
 
     x: float
     y: float
     theta: float
     points: np.ndarray
     local: np.ndarray
+    inside: np.ndarray
     extra: np.ndarray | None = None
 
 
@@ -118,14 +120,16 @@ class LocalPerceiver:
         lx = c * dx + s * dy
         ly = c * dy - s * dx
         dr = self.params.support_radius
-        keep = (np.abs(lx) <= HALF_L + dr) & (np.abs(ly) <= HALF_W + dr)
+        ax, ay = np.abs(lx), np.abs(ly)
+        keep = (ax <= HALF_L + dr) & (ay <= HALF_W + dr)
         pts = cand[keep]
         local = np.empty((len(pts), 2))
         local[:, 0] = lx[keep]
         local[:, 1] = ly[keep]
+        inside = (ax[keep] <= HALF_L) & (ay[keep] <= HALF_W)
         if pts.shape[1] > 3:
-            return Footprint(x, y, theta, np.ascontiguousarray(pts[:, :3]), local, pts[:, 3:])
-        return Footprint(x, y, theta, pts, local, None)
+            return Footprint(x, y, theta, np.ascontiguousarray(pts[:, :3]), local, inside, pts[:, 3:])
+        return Footprint(x, y, theta, pts, local, inside, None)
 
     def estimate_plane(self, fp: Footprint) -> Plane | None:
         """RANSAC plane [93] on the points under the sole, refined by least squares on its inliers.
@@ -133,8 +137,7 @@ class LocalPerceiver:
         Planes steeper than max_slope are never chosen; None when too few points or no plane fits.
         """
         p = self.params
-        inside = (np.abs(fp.local[:, 0]) <= HALF_L) & (np.abs(fp.local[:, 1]) <= HALF_W)
-        pts = fp.points[inside]
+        pts = fp.points[fp.inside]
         n = len(pts)
         if n < p.min_plane_points:
             return None
@@ -161,14 +164,21 @@ class LocalPerceiver:
         inl = pts[dist[:, best] < p.ransac_threshold]
         if len(inl) < 3:
             return None
-        centre = inl.mean(axis=0)
+        # least squares z = a x + b y + c on the inliers (planes here are within max_slope of level)
+        k = len(inl)
+        centre = inl.sum(axis=0) / k
         q = inl - centre
-        w, vec = np.linalg.eigh(q.T @ q)
-        normal = vec[:, 0]
-        if normal[2] < 0:
-            normal = -normal
-        if normal[2] < self._cos_slope:
+        qx, qy, qz = q[:, 0], q[:, 1], q[:, 2]
+        sxx, sxy, syy, sxz, syz = qx @ qx, qx @ qy, qy @ qy, qx @ qz, qy @ qz
+        det = sxx * syy - sxy * sxy
+        if det <= 1e-12 * max(1.0, sxx * syy):
             normal = normals[best]
+        else:
+            ga = (sxz * syy - syz * sxy) / det
+            gb = (syz * sxx - sxz * sxy) / det
+            normal = np.array([-ga, -gb, 1.0])
+            if 1.0 / math.sqrt(1.0 + ga * ga + gb * gb) < self._cos_slope:
+                normal = normals[best]
         return Plane.from_normal(normal, centre)
 
     def check(self, fp: Footprint, plane: Plane) -> SupportCheck:
@@ -189,7 +199,7 @@ class LocalPerceiver:
         supported = (d2 < p.support_radius**2).any(axis=0)
         n = np.asarray(plane.normal)
         height = pts @ n + plane.offset
-        inside = (np.abs(fp.local[:, 0]) < HALF_L) & (np.abs(fp.local[:, 1]) < HALF_W)
+        inside = fp.inside
         collide = inside & (height > p.sole_clearance) & (height < p.obstacle_height)
         n_sup = int(supported.sum())
         if n_sup == 5 and not collide.any():

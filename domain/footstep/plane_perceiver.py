@@ -6,7 +6,7 @@ import numpy as np
 
 from domain.footstep.geometry import Plane
 from domain.footstep.params import PlannerParams
-from domain.footstep.perceiver import HALF_L, HALF_W, Footprint, LocalPerceiver
+from domain.footstep.perceiver import Footprint, LocalPerceiver
 from domain.footstep.segmentation import Segmentation
 
 
@@ -36,8 +36,7 @@ class PlanePerceiver(LocalPerceiver):
         """The segmented plane under most of the sole, or None."""
         if fp.extra is None or len(fp.points) == 0:
             return None
-        inside = (np.abs(fp.local[:, 0]) <= HALF_L) & (np.abs(fp.local[:, 1]) <= HALF_W)
-        lab = fp.extra[inside, 0].astype(np.int64)
+        lab = fp.extra[fp.inside, 0].astype(np.int64)
         lab = lab[lab >= 0]
         if len(lab) == 0:
             return None
