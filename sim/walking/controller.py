@@ -72,7 +72,7 @@ class WalkingController:
         ft_sign: float | None = None,
         clock: Callable[[], float] | None = None,
     ) -> None:
-        from sim.walking.leg_ik import leg_geometry
+        from sim.walking.leg_ik import leg_geometry, sole_clearance
         from sim.walking.wholebody import WholeBodyIK
 
         self.params = params or WalkingParams()
@@ -84,6 +84,7 @@ class WalkingController:
         self._mass = float(pin.computeTotalMass(self.robot.model))
         self.odom = LegOdometry(self.robot)
         self.ankle_height = leg_geometry(self.robot, "left").ankle_height
+        self.clearance = sole_clearance(self.robot, "left")
         self.start_pose = start_pose
         self.ground_z = ground_z
         self.ft_sign = ft_sign
@@ -252,10 +253,11 @@ class WalkingController:
 
     # ------------------------------------------------------------------ internals
     def _initialise(self, reading: ProprioReading) -> None:
-        feet = self.odom.reset(reading.q, reading.imu_orientation, self.start_pose, self.ground_z)
+        sole_z = self.ground_z + self.clearance
+        feet = self.odom.reset(reading.q, reading.imu_orientation, self.start_pose, sole_z)
         flat = {}
         for side, (pos, rot) in feet.items():
-            flat[side] = (np.array([pos[0], pos[1], self.ground_z]), rotation_rpy(0.0, 0.0, yaw_of(rot)))
+            flat[side] = (np.array([pos[0], pos[1], sole_z]), rotation_rpy(0.0, 0.0, yaw_of(rot)))
         t = float(reading.time_s)
         self._schedule = Schedule.standing(t, flat, self.params)
         gains = self._gains_for(self.params)
@@ -307,8 +309,9 @@ class WalkingController:
         theta, trans = self._plan_map
         c, s = math.cos(theta), math.sin(theta)
         p = np.array([[c, s], [-s, c]]) @ (fs.position[:2] - trans)
-        return Footstep(fs.side, np.array([p[0], p[1], fs.position[2]]),
-                        rotation_rpy(0.0, 0.0, -theta) @ fs.rotation, fs.swing_height_m, fs.duration_s)
+        rot = rotation_rpy(0.0, 0.0, -theta) @ fs.rotation
+        sole = np.array([p[0], p[1], fs.position[2]]) + rot[:, 2] * self.clearance
+        return Footstep(fs.side, sole, rot, fs.swing_height_m, fs.duration_s)
 
     def _foot_forces(self, reading: ProprioReading) -> dict[str, FootForce]:
         if self.ft_sign is None:  # learn the sensor's sign convention once the robot stands on it
@@ -464,7 +467,7 @@ class WalkingController:
         landed = LandedStep(
             time_s=t, walk_id=phase.walk_id, step_index=phase.step_index, side=step.side,
             planned_position=world_step.position.copy(), planned_rotation=world_step.rotation.copy(),
-            actual_position=pos, actual_rotation=rot, normal_error_rad=err,
+            actual_position=pos - rot[:, 2] * self.clearance, actual_rotation=rot, normal_error_rad=err,
             load_n=0.0 if ff is None else ff.load, cop=np.zeros(2) if ff is None else ff.cop.copy(),
         )
         with self._lock:
@@ -495,12 +498,7 @@ class WalkingController:
         rest = steps[phase.step_index + 1:]
         if not rest:
             return
-        moved = []
-        for fs in rest:
-            p_plan = rot.T @ (fs.position[:2] - trans_new)
-            r_plan = rotation_rpy(0.0, 0.0, -theta_new) @ fs.rotation
-            moved.append(Footstep(fs.side, np.array([p_plan[0], p_plan[1], fs.position[2]]), r_plan,
-                                  fs.swing_height_m, fs.duration_s))
+        moved = [self._to_plan(fs) for fs in rest]
         self._schedule.replace_steps(t, moved, phase.walk_id, first_index=phase.step_index + 1)
 
 def _mean_yaw(r1: np.ndarray, r2: np.ndarray) -> float:

@@ -103,3 +103,21 @@ def leg_ik(
     if np.any(clipped != q):
         reachable = False
     return clipped, reachable
+
+
+def sole_clearance(robot: RobotModel, side: str) -> float:
+    """Height of the sole frame above the bottom of the foot's collision box [m] (the contact
+    surface): footstep heights name the ground, the sole frame sits this much above it."""
+    m = robot.model
+    joint = m.getJointId(talos.LEG_JOINTS[side][5])
+    sole = m.frames[robot.frame_id(talos.SOLE_FRAMES[side])].placement.translation
+    lowest = None
+    for g in robot.collision.geometryObjects:
+        half = getattr(g.geometry, "halfSide", None)
+        if g.parentJoint != joint or half is None:
+            continue
+        bottom = float(g.placement.translation[2]) - float(np.abs(g.placement.rotation) @ half @ np.array([0, 0, 1.0]))
+        lowest = bottom if lowest is None else min(lowest, bottom)
+    if lowest is None:
+        return 0.0
+    return float(sole[2]) - lowest

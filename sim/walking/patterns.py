@@ -69,21 +69,40 @@ def side_step(distance_m: float, max_step_m: float = 0.08, start: tuple[float, f
     return steps
 
 
-def on_terrain(steps: list[Footstep], height_at, swing_height_m: float | None = None) -> list[Footstep]:
-    """The same steps set onto a terrain: `height_at(x, y)` [m] gives the ground height; each sole
-    gets the height at its centre and the tilt of the plane through its corners."""
+def on_terrain(steps: list[Footstep], height_at, swing_height_m: float | None = None,
+               edges: bool = False) -> list[Footstep]:
+    """The same steps set onto a terrain: `height_at(x, y)` [m] gives the ground height. Each sole
+    gets the tilt of the plane through the ground under its corners, raised so that no part of
+    the sole centre line is below the ground. With `edges` (stairs), a sole straddling a height
+    jump (more than 1 cm between ground samples 1 cm apart) is kept level on the highest ground."""
     out = []
     for st in steps:
         p, r = st.position, st.rotation
-        corners = [p + r @ np.array([dx, dy, 0.0]) for dx in (-0.1, 0.1) for dy in (-0.06, 0.06)]
-        zs = [height_at(c[0], c[1]) for c in corners]
-        z = max(height_at(p[0], p[1]), max(zs) if max(zs) - min(zs) > 0.02 else float(np.mean(zs)))
-        slope_x = ((zs[2] + zs[3]) - (zs[0] + zs[1])) / (2 * 0.2)
-        slope_y = ((zs[1] + zs[3]) - (zs[0] + zs[2])) / (2 * 0.12)
-        if max(zs) - min(zs) > 0.02:  # an edge under the sole (a stair): keep it flat on the top
-            slope_x = slope_y = 0.0
+        offsets = [(dx, dy) for dx in (-0.1, 0.1) for dy in (-0.06, 0.06)]
+        corners = [p + r @ np.array([dx, dy, 0.0]) for dx, dy in offsets]
+        zs = np.array([height_at(c[0], c[1]) for c in corners])
         yaw = math.atan2(r[1, 0], r[0, 0])
-        rot = rotation_rpy(math.atan(slope_y), -math.atan(slope_x), 0.0)
+        if edges and _straddles_edge(p, r, height_at):
+            z = max(float(zs.max()), height_at(p[0], p[1]))
+            rot = np.eye(3)
+        else:
+            slope_x = ((zs[2] + zs[3]) - (zs[0] + zs[1])) / (2 * 0.2)
+            slope_y = ((zs[1] + zs[3]) - (zs[0] + zs[2])) / (2 * 0.12)
+            z = float(zs.mean())
+            for dx in (-0.1, -0.05, 0.0, 0.05, 0.1):  # convex ground under the sole: lift the plane
+                q = p + r @ np.array([dx, 0.0, 0.0])
+                z = max(z, height_at(q[0], q[1]) - slope_x * dx)
+            rot = rotation_rpy(math.atan(slope_y), -math.atan(slope_x), 0.0)
         out.append(Footstep(st.side, np.array([p[0], p[1], z]), rotation_rpy(0.0, 0.0, yaw) @ rot,
                             swing_height_m if swing_height_m is not None else st.swing_height_m, st.duration_s))
     return out
+
+
+def _straddles_edge(p: np.ndarray, r: np.ndarray, height_at) -> bool:
+    """True if the ground under the sole has a step: 1 cm apart samples differing by > 1 cm."""
+    for dy in (-0.06, 0.0, 0.06):
+        line = [p + r @ np.array([dx, dy, 0.0]) for dx in np.arange(-0.11, 0.111, 0.01)]
+        z = np.array([height_at(q[0], q[1]) for q in line])
+        if np.abs(np.diff(z)).max() > 0.01:
+            return True
+    return False

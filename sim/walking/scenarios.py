@@ -123,3 +123,72 @@ def walk_scenario(steps: list[Footstep], scene: str = "flat", seed: int = 0, par
         phases=list(ctrl.phase_log),
         landed=ctrl.take_landed(),
     )
+
+
+TERRAIN_PARAMS = WalkingParams(com_height_m=0.78, step_duration_s=1.6, double_support_ratio=0.5, swing_height_m=0.06)
+"""Slower steps, a lower CoM (leg reach across a riser) and more double support for stairs and hills."""
+
+
+def stairs_footsteps() -> list[Footstep]:
+    """Up the stairs scene's three steps, both feet on each tread (the scene's layout is known, as
+    a footstep planner with perfect perception would find it); footstep heights are the treads'."""
+    from sim.scenes.catalog import STAIR_RISERS_M, STAIR_START_X_M, STAIR_TREAD_M
+    from sim.walking import patterns
+
+    approach = STAIR_START_X_M - 0.2  # toes 9.5 cm short of the first riser
+    steps = patterns.straight(approach, step_m=0.2)
+    z = 0.0
+    for i, riser in enumerate(STAIR_RISERS_M):
+        z += riser
+        x = STAIR_START_X_M + (i + 0.5) * STAIR_TREAD_M
+        if i == len(STAIR_RISERS_M) - 1:
+            x += 0.05
+        for side in ("right", "left"):
+            steps.append(Footstep.flat(side, x, -patterns.HALF_WIDTH_M if side == "right" else patterns.HALF_WIDTH_M, z=z))
+    return steps
+
+
+def hills_height(x: float, y: float) -> float:
+    """Height of the hills scene's terrain at (x, y) [m] by bilinear interpolation of its grid."""
+    from sim.scenes.catalog import scene
+
+    hf = _hills_field()
+    if hf is None:
+        scene("hills")
+        return 0.0
+    (cx, cy), (rx, ry), grid = hf
+    u = (x - (cx - rx)) / (2 * rx) * (grid.shape[1] - 1)
+    v = (y - (cy - ry)) / (2 * ry) * (grid.shape[0] - 1)
+    if not (0 <= u <= grid.shape[1] - 1 and 0 <= v <= grid.shape[0] - 1):
+        return 0.0
+    c0, r0 = int(min(u, grid.shape[1] - 2)), int(min(v, grid.shape[0] - 2))
+    fu, fv = u - c0, v - r0
+    g = grid
+    return float((1 - fv) * ((1 - fu) * g[r0, c0] + fu * g[r0, c0 + 1]) + fv * ((1 - fu) * g[r0 + 1, c0] + fu * g[r0 + 1, c0 + 1]))
+
+
+_HILLS: list = []
+
+
+def _hills_field():
+    if not _HILLS:
+        from sim.scenes.catalog import scene
+
+        t = scene("hills").terrains[0]
+        _HILLS.append(((t.pos[0], t.pos[1]), t.half_extent, np.asarray(t.heights, dtype=float)))
+    return _HILLS[0]
+
+
+def hills_footsteps(distance_m: float = 3.5, step_m: float = 0.15) -> list[Footstep]:
+    """Straight across the hills scene along y = 0, each sole set on the terrain (height and tilt)."""
+    from sim.walking import patterns
+    from sim.walking.patterns import _straddles_edge
+
+    steps = patterns.straight(distance_m, step_m=step_m)
+    fixed = []
+    for st in steps:  # never straddle the 2.4 cm ledge at the field's border: step short of it
+        p = st.position.copy()
+        while _straddles_edge(p, st.rotation, hills_height) and p[0] > 0.0:
+            p[0] -= 0.01
+        fixed.append(Footstep(st.side, p, st.rotation, st.swing_height_m, st.duration_s))
+    return patterns.on_terrain(fixed, hills_height, edges=True)

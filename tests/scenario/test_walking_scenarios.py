@@ -9,7 +9,15 @@ import math
 import pytest
 
 from sim.walking import patterns
-from sim.walking.scenarios import attach, make_world, run_until_standing, walk_scenario
+from sim.walking.scenarios import (
+    TERRAIN_PARAMS,
+    attach,
+    hills_footsteps,
+    make_world,
+    run_until_standing,
+    stairs_footsteps,
+    walk_scenario,
+)
 from sim.walking.schedule import DOUBLE, SINGLE, STANDING
 
 pytestmark = pytest.mark.slow
@@ -102,3 +110,19 @@ def test_stepping_onto_the_cable_is_measured_not_a_fall():
 def test_survives_a_push_while_standing_and_walking():
     r = walk_scenario(patterns.straight(1.0), seed=6, pushes=[(0.2, (60.0, 0.0, 0.0), 0.1), (3.0, (0.0, 40.0, 0.0), 0.1)])
     assert not r.fell
+
+
+def test_climbs_the_stairs():
+    r = walk_scenario(stairs_footsteps(), scene="stairs", seed=7, params=TERRAIN_PARAMS)
+    assert not r.fell
+    assert len(r.landed) == 10
+    top = r.landed[-1]
+    assert top.actual_position[2] == pytest.approx(top.planned_position[2], abs=0.02)  # on the landing
+    assert r.final_error_m < 0.10
+
+
+def test_crosses_the_hills():
+    r = walk_scenario(hills_footsteps(), scene="hills", seed=8, params=TERRAIN_PARAMS)
+    assert not r.fell
+    assert len(r.landed) == 25
+    assert r.final_error_m < 0.20
