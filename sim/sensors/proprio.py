@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import mujoco
 import numpy as np
@@ -77,9 +78,10 @@ def _other_block(index: RobotIndex) -> np.ndarray:
     return cache["_other"]
 
 
+@lru_cache(maxsize=8)
 def _other_sigma(noise: ProprioNoise, n_limbs: int) -> np.ndarray:
     """Noise sigma of each entry of the IMU and F/T block (the quaternion gets its own below)."""
-    return np.concatenate(
+    sigma = np.concatenate(
         [
             np.zeros(4),
             np.full(3, noise.gyro),
@@ -87,3 +89,5 @@ def _other_sigma(noise: ProprioNoise, n_limbs: int) -> np.ndarray:
             np.tile(np.r_[np.full(3, noise.force), np.full(3, noise.torque)], n_limbs),
         ]
     )
+    sigma.flags.writeable = False
+    return sigma
