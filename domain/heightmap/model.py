@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -32,6 +33,14 @@ class HeightmapParams:
             raise InvalidHeightmapValue(f"HeightmapParams.kernel must be an int >= 0, got {self.kernel!r}")
         if self.half_size / self.resolution > 2000:
             raise InvalidHeightmapValue("HeightmapParams: more than 4000 x 4000 cells; raise the resolution")
+
+    def updated(self, changes: Mapping[str, object]) -> HeightmapParams:
+        """A validated copy with some fields changed (unknown names raise InvalidHeightmapValue)."""
+        names = {f.name for f in fields(self)}
+        unknown = sorted(set(changes) - names)
+        if unknown:
+            raise InvalidHeightmapValue(f"HeightmapParams has no field(s) {unknown}; known: {sorted(names)}")
+        return replace(self, **changes)  # type: ignore[arg-type]
 
 
 @dataclass(frozen=True)

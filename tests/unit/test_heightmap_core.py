@@ -157,3 +157,14 @@ def test_environment_model_accumulates_views_and_feeds_the_planner() -> None:
         update(model, t.points, None)
     with pytest.raises(InvalidHeightmapValue):
         HeightmapParams(kernel=-1)
+
+
+def test_heightmap_params_update_at_run_time_and_reject_nonsense() -> None:
+    from domain.heightmap import HeightmapParams
+
+    p = HeightmapParams()
+    assert p.updated({"kernel": 1}).kernel == 1 and p.kernel == 2
+    with pytest.raises(InvalidHeightmapValue, match="no field"):
+        p.updated({"kernle": 1})
+    with pytest.raises(InvalidHeightmapValue, match="resolution"):
+        p.updated({"resolution": 0.0})
