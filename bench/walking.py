@@ -1,7 +1,7 @@
 """Walking benchmark: fall rate and final error per scenario over noise seeds, push limits, cable
 tilt, controller compute time per tick and real-time factor. One JSON object per line.
 
-    .venv/bin/python bench/walking.py                 # 10 seeds per scenario (the full sweep)
+    .venv/bin/python bench/walking.py                 # 10 seeds per flat scenario, 5 on terrain
     .venv/bin/python bench/walking.py --seeds 3 --quick
 """
 
@@ -19,13 +19,22 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from sim.walking import patterns  # noqa: E402
 from sim.walking.params import WalkingParams  # noqa: E402
-from sim.walking.scenarios import walk_scenario  # noqa: E402
+from sim.walking.scenarios import (  # noqa: E402
+    TERRAIN_PARAMS,
+    hills_footsteps,
+    stairs_footsteps,
+    walk_scenario,
+)
 
 SCENARIOS = {
     "straight_3m": lambda: patterns.straight(3.0, step_m=0.2),
     "turn_90deg": lambda: patterns.turn(math.pi / 2),
     "side_0.5m": lambda: patterns.side_step(0.5),
+    "stairs": stairs_footsteps,
+    "hills": hills_footsteps,
 }
+SCENE = {"stairs": "stairs", "hills": "hills"}
+TERRAIN = {"stairs", "hills"}
 
 
 def emit(**kw: object) -> None:
@@ -33,7 +42,8 @@ def emit(**kw: object) -> None:
 
 
 def sweep(name: str, seeds: int, params: WalkingParams) -> None:
-    results = [walk_scenario(SCENARIOS[name](), seed=s, params=params) for s in range(seeds)]
+    scene = SCENE.get(name, "flat")
+    results = [walk_scenario(SCENARIOS[name](), scene=scene, seed=s, params=params) for s in range(seeds)]
     ticks = np.concatenate([np.array(r.tick_s) for r in results])
     ok = [r for r in results if not r.fell]
     steps = SCENARIOS[name]()
@@ -41,7 +51,8 @@ def sweep(name: str, seeds: int, params: WalkingParams) -> None:
         bench="walking", scenario=name, runs=seeds, falls=sum(r.fell for r in results),
         fall_rate=sum(r.fell for r in results) / seeds,
         step_duration_s=params.step_duration_s, double_support_ratio=params.double_support_ratio,
-        steps=len(steps),
+        steps=len(steps), scene=scene,
+        walk_time_s_mean=float(np.mean([r.time_s for r in results])),
         final_error_m_mean=float(np.mean([r.final_error_m for r in ok])) if ok else None,
         final_error_m_max=float(np.max([r.final_error_m for r in ok])) if ok else None,
         final_yaw_error_rad_max=float(np.max([r.final_yaw_error_rad for r in ok])) if ok else None,
@@ -66,7 +77,7 @@ def pushes() -> None:
     for mode in ("standing", "walking"):
         for axis, direction in (("x", (1.0, 0.0, 0.0)), ("y", (0.0, 1.0, 0.0))):
             survived = 0.0
-            for force in (50, 100, 150, 200, 250, 300, 400):
+            for force in (100, 200, 300, 400, 500, 600, 800, 1000, 1200):
                 f = tuple(force * d for d in direction)
                 if mode == "standing":
                     r = walk_scenario([], seed=0, pushes=[(0.3, f, 0.1)], extra_s=3.0)
@@ -100,9 +111,9 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--quick", action="store_true", help="skip the speed and push sweeps")
     args = ap.parse_args()
-    params = WalkingParams()
     for name in SCENARIOS:
-        sweep(name, args.seeds, params)
+        terrain = name in TERRAIN
+        sweep(name, max(1, args.seeds // 2) if terrain else args.seeds, TERRAIN_PARAMS if terrain else WalkingParams())
     cable()
     if not args.quick:
         pushes()

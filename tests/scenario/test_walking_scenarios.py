@@ -6,8 +6,10 @@ seed per scenario here (the 10-seed sweep is `bench/walking.py`).
 
 import math
 
+import numpy as np
 import pytest
 
+from domain.robot import talos
 from sim.walking import patterns
 from sim.walking.scenarios import (
     TERRAIN_PARAMS,
@@ -126,3 +128,22 @@ def test_crosses_the_hills():
     assert not r.fell
     assert len(r.landed) == 25
     assert r.final_error_m < 0.20
+
+
+def test_arm_trajectory_and_gripper_while_walking():
+    world = make_world("flat", seed=9)
+    ctrl = attach(world)
+    world.run(0.5)
+    joints = ["arm_right_1_joint", "arm_right_2_joint", "arm_right_4_joint"]
+    target = np.array([[-0.6, -0.4, -1.2], [0.2, -0.3, -1.6]])
+    ctrl.walk(patterns.straight(0.8))
+    world.run(1.5)
+    ctrl.move_joints(joints, target, speed_scale=0.3)
+    ctrl.set_gripper("right", -0.5)
+    fell, _ = run_until_standing(world, ctrl, 12.0)
+    assert not fell
+    assert ctrl.arm_motion_done()
+    q = world.proprio().q
+    idx = [talos.ACTUATED_JOINTS.index(j) for j in joints]
+    np.testing.assert_allclose(q[idx], target[-1], atol=0.03)
+    assert q[talos.ACTUATED_JOINTS.index("gripper_right_joint")] < -0.2
