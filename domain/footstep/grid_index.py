@@ -8,6 +8,9 @@ import numpy as np
 
 from domain.footstep.errors import InvalidCloud, InvalidParameter
 
+MAX_CELLS = 20_000_000
+"""Largest grid the index allocates (a 220 x 220 m area at 5 cm) [cells]."""
+
 
 class GridIndex:
     """Points [m] bucketed into square xy cells of size `cell` [m]; a box query returns its points.
@@ -38,6 +41,10 @@ class GridIndex:
         i = ((x - self.lo[0]) * (1.0 / cell)).astype(np.int64)
         j = ((y - self.lo[1]) * (1.0 / cell)).astype(np.int64)
         self.nx, self.ny = int(i.max()) + 1, int(j.max()) + 1
+        if self.nx * self.ny > MAX_CELLS:
+            raise InvalidCloud(
+                f"cloud spans {self.hi[0] - self.lo[0]:.1f} x {self.hi[1] - self.lo[1]:.1f} m: more than "
+                f"{MAX_CELLS} cells of {cell} m; crop it to the region to plan in")
         lin = i * self.ny + j
         order = np.argsort(lin, kind="stable")
         self.points = pts[order]

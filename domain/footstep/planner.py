@@ -220,6 +220,12 @@ class _Search:
         self.start_feet = (feet[0], feet[1])
         self.sibling = {0: self.accepted[1], 1: self.accepted[0]}
         gx, gy, gth = self.goal
+        left, right = req.start_left, req.start_right
+        mx, my = (left.x + right.x) / 2, (left.y + right.y) / 2
+        heading = math.atan2(math.sin(left.theta) + math.sin(right.theta), math.cos(left.theta) + math.cos(right.theta))
+        if (math.hypot(mx - gx, my - gy) <= self.p.goal_tolerance
+                and abs(wrap_angle(heading - gth)) <= self.p.goal_angle_tolerance):
+            return self.result(PlanStatus.REACHED, [], "")  # already standing at the goal
         if not per.covers(gx, gy, self.p.goal_tolerance):
             return self.result(PlanStatus.NO_PLAN, [], "goal outside the map")
         goal = req.goal

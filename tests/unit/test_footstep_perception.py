@@ -139,3 +139,17 @@ def test_planes_steeper_than_max_slope_are_not_fitted() -> None:
     params = PlannerParams(max_slope=0.3)
     per = LocalPerceiver(tilted_cloud(0.5, 0.0, 0.0, 0, outliers=0.0), params)  # 26.6 deg
     assert per.estimate_plane(per.footprint(0.0, 0.0, 0.0)) is None
+
+
+def test_a_cloud_with_a_far_outlier_is_refused_with_its_extent() -> None:
+    t = terrain.flat(seed=0)
+    pts = np.vstack([t.points, [[5000.0, 5000.0, 0.0]]])
+    with pytest.raises(InvalidCloud, match="crop"):
+        LocalPerceiver(pts)
+
+
+def test_already_at_the_goal_is_reached_with_no_step() -> None:
+    t = terrain.flat(seed=0)
+    params = PlannerParams(time_budget=30.0)
+    r = plan(PlanRequest.standing(Pose2D(0.5, 0, 0), Pose2D(0.55, 0.02, 0.1), params), LocalPerceiver(t.points))
+    assert r.reached and r.steps == () and r.start is not None
