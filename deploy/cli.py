@@ -6,6 +6,8 @@
   hyoka disturb KIND key=value ...   send a disturbance to the simulator (acknowledged)
   hyoka param ACTOR key=value ...    change an actor's parameters at run time
   hyoka echo KEY [--count N]         print the decoded messages on a key expression
+  hyoka walk straight|turn|side X    walk from where odometry says the robot is (m or rad)
+  hyoka stop                         stop arm motions now and walking at the next breakpoint
   hyoka router [--listen EP]         run a bare Zenoh router (for multi-host set-ups)
 """
 
@@ -37,9 +39,13 @@ from domain.messages import (
     Goal,
     ParamState,
     ParamUpdate,
+    PoseStamped,
     StatusRequest,
+    StepTarget,
+    StopCommand,
     SupervisorStatus,
     TaskStatus,
+    WalkCommand,
 )
 
 
@@ -169,6 +175,46 @@ async def cmd_echo(args: argparse.Namespace) -> int:
     return 0
 
 
+async def cmd_walk(args: argparse.Namespace) -> int:
+    import math
+
+    import numpy as np
+
+    from sim.walking import patterns
+
+    async with Bus(client_config(args)) as bus:
+        odometry = bus.subscribe(K.ODOMETRY, latest_only=True)
+        try:
+            pose = (await asyncio.wait_for(odometry.get(), args.timeout)).decode(PoseStamped)
+        except TimeoutError:
+            print(f"no odometry on {bus.keys.key(K.ODOMETRY)} within {args.timeout} s (is the sim running?)",
+                  file=sys.stderr)
+            return 3
+        x, y = float(pose.pose.position[0]), float(pose.pose.position[1])
+        qx, qy, qz, qw = (float(v) for v in pose.pose.orientation)
+        yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+        make = {"straight": patterns.straight, "turn": patterns.turn, "side": patterns.side_step}[args.pattern]
+        steps = make(args.amount, start=(x, y, yaw))
+        targets = []
+        for step in steps:
+            t = np.eye(4)
+            t[:3, :3] = step.rotation
+            t[:3, 3] = step.position
+            targets.append(StepTarget(side=step.side, pose=t, swing_height_m=step.swing_height_m, duration_s=step.duration_s))
+        command = WalkCommand(stamp=wall_stamp(), command_id=uuid.uuid4().hex[:8], steps=tuple(targets),
+                              step_duration_s=args.step_duration, double_support_ratio=args.double_support)
+        ack = await bus.request(K.ROBOT_WALK, command, timeout=args.timeout)
+    print(json.dumps(to_plain(ack)))
+    return 0
+
+
+async def cmd_stop(args: argparse.Namespace) -> int:
+    async with Bus(client_config(args)) as bus:
+        ack = await bus.request(K.ROBOT_STOP, StopCommand(stamp=wall_stamp(), reason=args.reason), timeout=args.timeout)
+    print(json.dumps(to_plain(ack)))
+    return 0
+
+
 async def cmd_router(args: argparse.Namespace) -> int:
     config = BusConfig(mode="router", connect=tuple(args.connect or ()), listen=tuple(args.listen or [DEFAULT_ENDPOINT]))
     stop = asyncio.Event()
@@ -231,6 +277,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--latest", action="store_true", help="latest-only delivery")
     p.add_argument("--full", action="store_true", help="print arrays in full")
     p.set_defaults(func=cmd_echo)
+
+    p = sub.add_parser("walk", help="walk a simple pattern from the odometry pose")
+    common(p)
+    p.add_argument("pattern", choices=("straight", "turn", "side"))
+    p.add_argument("amount", type=float, help="distance [m] (straight, side) or angle [rad] (turn)")
+    p.add_argument("--step-duration", type=float, default=0.9, help="step duration [s]")
+    p.add_argument("--double-support", type=float, default=0.2, help="double-support ratio [-]")
+    p.set_defaults(func=cmd_walk)
+
+    p = sub.add_parser("stop", help="stop the robot (walking at the next double support)")
+    common(p)
+    p.add_argument("--reason", default="operator")
+    p.set_defaults(func=cmd_stop)
 
     p = sub.add_parser("router", help="run a bare Zenoh router")
     p.add_argument("--config", default=None, help="a Zenoh JSON5 config file (e.g. deploy/configs/*.json5)")
