@@ -20,7 +20,7 @@ class HeightmapParams:
     the ground [m] (shoulders, 4.5.1), hole-filling kernel radius n [cells] (eq. 4.29; the thesis chose 2)."""
 
     resolution: float = 0.02
-    half_size: float = 3.0
+    half_size: float = 4.0
     max_height: float = TALOS_SHOULDER_HEIGHT_M
     kernel: int = 2
 
