@@ -176,14 +176,14 @@ def main() -> None:
     t_of_n = []
     for n in particle_counts:
         r = run(bottle, TrackerParams(max_particles=n, min_particles=min(n, 200), d_voxel=d200, **fixed))
-        t_of_n.append((n, r["ms_median"] / 1e3))
+        t_of_n.append((n, r["cpu_ms_median"] / 1e3))
         emit({"row": "particles", "object": "bottle", "particles": n, "d_voxel": d200, "threads": 1, **r})
 
     voxels = (0.005, 0.0075, 0.01, 0.015, 0.02, 0.025, 0.03) if not args.quick else (0.005, 0.01, 0.02, 0.03)
     fit_rows = []
     for d in voxels:
         r = run(bottle, TrackerParams(max_particles=500, d_voxel=d, **fixed))
-        fit_rows.append((d, r["ms_median"] / 1e3, r["rms_t_mm"] / 1e3, np.radians(r["rms_rot_deg"])))
+        fit_rows.append((d, r["cpu_ms_median"] / 1e3, r["rms_t_mm"] / 1e3, np.radians(r["rms_rot_deg"])))
         emit({"row": "d_voxel", "object": "bottle", "particles": 500, "d_voxel": d, "threads": 1, **r})
 
     for threads in (1, 2):
@@ -207,11 +207,12 @@ def main() -> None:
 
     try:
         emit({"row": "sim", "object": "plastic_bottle", "source": "sim.world.SimWorld.depth_camera",
-              **sim_row(60 if args.quick else 110)})
+              "back_face_culling": True, **sim_row(60 if args.quick else 110)})
     except ImportError as exc:  # the sim layer is optional for this benchmark
         emit({"row": "sim", "skipped": str(exc)})
 
-    # fitted models (thesis Fig. 5.25 forms) and the quality-time table of eq. 7.14-7.15
+    # fitted models (thesis Fig. 5.25 forms) and the quality-time table of eq. 7.14-7.15;
+    # times are CPU seconds per frame (the algorithm's cost, not the machine's contention)
     d = np.array([r[0] for r in fit_rows])
     t = np.array([r[1] for r in fit_rows])
     et = np.array([r[2] for r in fit_rows])
@@ -238,10 +239,10 @@ def main() -> None:
     ]
     emit({
         "row": "models",
-        "t_of_d_voxel": {"form": "a*exp(-b*d)+c [s]", "a": a, "b": b, "c": c},
+        "t_of_d_voxel": {"form": "a*exp(-b*d)+c [s CPU], 500 particles", "a": a, "b": b, "c": c},
         "err_t_of_d_voxel": {"form": "p2*d^2+p1*d+p0 [m]", "p": [float(v) for v in pt]},
         "err_r_of_d_voxel": {"form": "p2*d^2+p1*d+p0 [rad]", "p": [float(v) for v in pr]},
-        "t_of_particles": {"form": "t0+k*N [s] (d_voxel for 200 points)", "t0": float(t0), "k": float(kn)},
+        "t_of_particles": {"form": "t0+k*N [s CPU] (d_voxel for 200 points)", "t0": float(t0), "k": float(kn)},
         "q_table_eq_7_15": {"alpha": ALPHA_Q, "alpha_norm": alpha_norm, "rows": table},
     })
 

@@ -390,6 +390,14 @@ class ObjectTracker:
         if speed < p.thr_vel and omega < p.thr_omega and self._unsupported == 0:
             self._state = TrackState.STABLE
             self._velocity[:] = 0.0
+            # the object was still over the window: hold the mean of its estimates, not the last
+            poses = np.array([x for _, x in self._history])
+            diff = poses - self._mean
+            diff[:, 3:] = wrap_angle(diff[:, 3:])
+            held = self._mean + diff.mean(axis=0)
+            held[3:] = wrap_angle(held[3:])
+            self._mean = held
+            self._last_good = held.copy()
             self._detector.set_reference(self._near_object(xyz))
 
     def _estimate(self, stamp: float, n: int, t0: float) -> TrackEstimate:
