@@ -25,7 +25,8 @@ class TrackEstimate:
 
     Attributes:
         stamp: time of the cloud [s].
-        pose: (x, y, z [m], roll, pitch, yaw [rad]) of the object frame in the cloud frame.
+        pose: (x, y, z [m], roll, pitch, yaw [rad]) of the object frame in the cloud frame;
+            when Lost, the last confident pose (flagged by state and covariance).
         covariance: 6x6 covariance of pose [m^2, m rad, rad^2]; +inf on the diagonal when Lost.
         state: tracking, stable or lost.
         particles: particles weighed for this cloud (0 when Stable).

@@ -187,6 +187,7 @@ class ObjectTracker:
                     self._state = TrackState.LOST
                 return self._estimate(stamp, 0, t0)
             if not self._woken(xyz):
+                self._unsupported = 0  # points are back and nothing changed near the object
                 self._history.clear()
                 self._history.append((stamp, self._mean.copy()))
                 return self._estimate(stamp, 0, t0)
