@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from sim.errors import BadCommand, UnknownName
+from sim.scenes.catalog import CUP_HALF_HEIGHT_M, TABLE_TOP_Z_M
 from sim.world import SimWorld
 
 
@@ -75,7 +76,7 @@ def test_set_mass_transfers_water(table: SimWorld) -> None:
     assert masses["plastic_bottle"] == pytest.approx(0.03) and masses["cup"] == pytest.approx(0.6)
     table.run(0.5)
     assert _pos(table, "cup")[2] == pytest.approx(
-        0.72 + 0.045, abs=0.005
+        TABLE_TOP_Z_M + CUP_HALF_HEIGHT_M, abs=0.005
     )  # heavier, still on the table
 
 

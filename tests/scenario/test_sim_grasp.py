@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pytest
 
 from domain.robot import talos
 from sim.world import SimWorld
@@ -51,33 +52,46 @@ def arm_ik(
     return d.qpos[qa].copy()
 
 
-def test_left_gripper_closes_on_the_bottle_and_lifts_it() -> None:
-    world = SimWorld("table", seed=0, robot_start=(0.1, 0.0, 0.0))
-    arm = talos.ARM_JOINTS["left"]
+FLIP_ABOUT_APPROACH = np.diag([-1.0, -1.0, 1.0])
+"""The same grasp turned half a turn about the approach axis (the right hand's mirror)."""
+
+
+@pytest.mark.parametrize(
+    ("side", "obj", "dz", "flip"),
+    [("left", "plastic_bottle", 0.03, False), ("right", "cup", 0.025, True)],
+)
+def test_gripper_closes_on_the_object_and_it_rises_with_the_hand(
+    side: str, obj: str, dz: float, flip: bool
+) -> None:
+    world = SimWorld("table", seed=0, robot_start=(0.1, 0.0, 0.0))  # base moved up to the table
+    arm = talos.ARM_JOINTS[side]
+    rot = SIDE_GRASP @ FLIP_ABOUT_APPROACH if flip else SIDE_GRASP
     world.run(0.5)
-    bottle0 = np.array(world.truth().objects["plastic_bottle"].position)
+    p0 = np.array(world.truth().objects[obj].position)
     q_now = world.reference()[[world.index.joint_index(j) for j in arm]]
-    pre = arm_ik(world, "left", bottle0 + [-0.22, 0.0, 0.03], SIDE_GRASP, q_now)
-    at = arm_ik(world, "left", bottle0 + [0.0, 0.0, 0.03], SIDE_GRASP, pre)
-    up = arm_ik(world, "left", bottle0 + [0.0, 0.0, 0.18], SIDE_GRASP, at)
+    pre = arm_ik(world, side, p0 + [-0.22, 0.0, dz], rot, q_now)
+    at = arm_ik(world, side, p0 + [0.0, 0.0, dz], rot, pre)
+    up = arm_ik(world, side, p0 + [0.0, 0.0, dz + 0.15], rot, at)
     end = world.command_trajectory(arm, [2.0, 3.5], [pre, at])
     world.run(end - world.time + 0.3)
-    grasp_end = world.gripper("left", close=True)
+    grasp_end = world.gripper(side, close=True)
     world.run(grasp_end - world.time + 0.4)
-    before_lift = np.array(world.truth().objects["plastic_bottle"].position)
+    truth = world.truth()
+    before = np.array(truth.objects[obj].position)
+    offset_before = before - np.array(truth.frames[f"hand:{side}"].position)
     end = world.command_trajectory(arm, [1.5], [up])
     world.run(end - world.time + 0.5)
     truth = world.truth()
-    bottle = np.array(truth.objects["plastic_bottle"].position)
-    hand = np.array(truth.frames["hand:left"].position)
+    lifted = np.array(truth.objects[obj].position)
+    offset_after = lifted - np.array(truth.frames[f"hand:{side}"].position)
     assert not truth.fallen
-    assert bottle[2] - before_lift[2] > 0.12, f"bottle rose only {bottle[2] - before_lift[2]:.3f} m"
-    assert abs((hand[2] - bottle[2]) - 0.0) < 0.1
+    assert lifted[2] - before[2] > 0.12, f"{obj} rose only {lifted[2] - before[2]:.3f} m"
+    assert np.linalg.norm(offset_after - offset_before) < 0.02  # it moved with the hand
     # it stays in the hand: still there after another second
     world.run(1.0)
-    later = np.array(world.truth().objects["plastic_bottle"].position)
-    assert later[2] - before_lift[2] > 0.12
-    # and the hand lets go on the drop disturbance: the bottle falls
-    world.disturb("drop", side="left")
+    later = np.array(world.truth().objects[obj].position)
+    assert later[2] - before[2] > 0.12
+    # and the hand lets go on the drop disturbance: the object falls
+    world.disturb("drop", side=side)
     world.run(1.0)
-    assert world.truth().objects["plastic_bottle"].position[2] < later[2] - 0.05
+    assert world.truth().objects[obj].position[2] < later[2] - 0.05
