@@ -84,7 +84,7 @@ class PlanRequest:
 
         def pose(name: str) -> Pose2D:
             v = d.get(name)
-            if not isinstance(v, list | tuple) or len(v) != 3:
+            if not isinstance(v, list | tuple | np.ndarray) or len(v) != 3:
                 raise InvalidRequest(f"plan request field {name} must be [x, y, theta], got {v!r}")
             return Pose2D(*v)
 
