@@ -17,14 +17,11 @@ from domain.ik import (
     LinePath,
     TrajectoryProblem,
     frame_pose,
-    solve_trajectory,
 )
-from domain.motion_quality.timing import segment_durations
+from domain.motion_quality.motion_plan import plan_motion
 from domain.robot import talos
 from domain.robot.model import load_talos
 from sim.world import SimWorld
-
-MOVED = tuple(j for j in talos.ACTUATED_JOINTS if not j.startswith(("gripper_", "head_")))
 
 
 def foot_frame_state(joints: np.ndarray) -> np.ndarray:
@@ -57,14 +54,9 @@ def test_planned_reach_executed_in_sim_reaches_the_target(arm: str, offset: tupl
     q0 = foot_frame_state(world.proprio().q)
     start = frame_pose(q0, arm)
     target = pin.SE3(start.rotation, start.translation + np.array(offset))
-    result = solve_trajectory(TrajectoryProblem(arm, LinePath(start, target), q0), IkParams(n_collision=30, n_traj=6))
-    assert result.feasible, result.message
-
-    robot = load_talos()
-    waypoints = np.vstack([q0, result.q_trajectory])
-    times = np.cumsum(segment_durations(robot.model, waypoints, 0.3))
-    cols = [robot.q_index(j) for j in MOVED]
-    end = world.command_trajectory(MOVED, times, result.q_trajectory[:, cols])
+    plan = plan_motion(TrajectoryProblem(arm, LinePath(start, target), q0), IkParams(n_collision=30, n_traj=6), 0.3)
+    assert plan.feasible, plan.message
+    end = world.command_trajectory(plan.joints, plan.times_s, plan.positions)
     world.run(end - world.time + 1.0)
 
     truth = world.truth()
