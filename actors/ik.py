@@ -1,0 +1,139 @@
+"""The IK actor: plans arm motions for the latest robot state (whole-body IK with self-collision
+avoidance, `domain.ik`) and answers with a timed joint trajectory and its predicted quality
+(q_M of its parameters, eq. 7.1) and duration, on rpc/ik/plan.
+
+Kinds: "reach" (the hand's tool frame to `target`), "approach" (straight in to `target` along the
+tool's approach axis from a pre-grasp 10 cm back), "pour" (lift the held object and tilt it about
+the world x axis around the spout point `target.position`). Parameters N_collision, N_traj and
+speed change at run time on param/ik; a request may override them for itself.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import numpy as np
+import pinocchio as pin
+
+from actors.base import Actor
+from actors.runner import main_for
+from bus import keys as K
+from bus.session import wall_stamp
+from domain.errors import DomainError
+from domain.ik import IkParams, ReachProblem, TrajectoryProblem, frame_pose, load_ik_model
+from domain.ik.task_paths import pouring_path, reach_path
+from domain.messages import ArmMotionPlan, ArmMotionRequest, ErrorReply, JointState, PoseStamped
+from domain.motion_quality.motion_plan import plan_motion
+from domain.perception.clouds import pose_matrix
+from domain.robot.kinematics import configuration
+from domain.robot.model import load_talos
+
+PLAN_SERVICE = K.RPC.format(service="ik/plan")
+KINDS = ("reach", "approach", "pour")
+
+
+class IkActor(Actor):
+    """Serves ArmMotionRequest → ArmMotionPlan from the latest joint state and odometry."""
+
+    DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {"n_collision": 30, "n_traj": 10, "speed": 0.5}
+
+    async def setup(self) -> None:
+        self.robot = await self.run_blocking(load_talos)
+        await self.run_blocking(load_ik_model)  # build hulls and pair ranking before serving
+        self.joints: JointState | None = None
+        self.base: PoseStamped | None = None
+        self.subscribe(K.SENSOR_JOINT_STATE, JointState, self._on_joints, latest_only=True)
+        self.subscribe(K.ODOMETRY, PoseStamped, self._on_base, latest_only=True)
+        self.serve(PLAN_SERVICE, ArmMotionRequest, self._plan)
+
+    def on_params(self, values: dict[str, Any]) -> dict[str, str]:
+        rejected = {}
+        try:
+            self._ik_params(values)
+        except DomainError as exc:
+            return {k: str(exc) for k in values}
+        if "speed" in values and not 0.1 <= float(values["speed"]) <= 1.0:
+            rejected["speed"] = f"speed must be a fraction of the maximum in [0.1, 1], got {values['speed']}"
+            values = {k: v for k, v in values.items() if k != "speed"}
+        return {**rejected, **super().on_params(values)}
+
+    def _on_joints(self, joints: JointState) -> None:
+        self.joints = joints
+
+    def _on_base(self, base: PoseStamped) -> None:
+        self.base = base
+
+    def _ik_params(self, overrides: dict[str, Any]) -> IkParams:
+        values = {"n_collision": self.params["n_collision"], "n_traj": self.params["n_traj"]}
+        values.update({k: v for k, v in overrides.items() if k in ("n_collision", "n_traj", "n_max", "margin_m",
+                                                                    "time_limit_s")})
+        return IkParams(**values)
+
+    async def _plan(self, request: ArmMotionRequest) -> ArmMotionPlan | ErrorReply:
+        def bad(message: str) -> ErrorReply:
+            return ErrorReply(stamp=wall_stamp(), code="bad_request", message=message, service=PLAN_SERVICE)
+
+        if request.kind not in KINDS:
+            return bad(f"unknown motion kind {request.kind!r}; kinds: {', '.join(KINDS)}")
+        if request.frame != "world":
+            return bad(f"targets must be given in the world frame, got frame {request.frame!r}")
+        if self.joints is None or self.base is None:
+            return self._infeasible("no robot state yet (joint state and odometry)")
+        try:
+            params = self._ik_params(dict(request.params))
+        except DomainError as exc:
+            return bad(str(exc))
+        speed = float(request.params.get("speed", self.params["speed"]))
+        if not 0.1 <= speed <= 1.0:
+            return bad(f"speed must be a fraction of the maximum in [0.1, 1], got {speed}")
+        q_init = configuration(self.robot, self.joints.names, self.joints.position, self.base.pose.position,
+                               self.base.pose.orientation)
+        target = pin.SE3(pose_matrix(request.target.position, request.target.orientation))
+        plan = await self.run_blocking(self._solve, request, q_init, target, params, speed)
+        if isinstance(plan, str):
+            return self._infeasible(plan)
+        self.counters["plans_feasible" if plan.feasible else "plans_infeasible"] += 1
+        ik = plan.ik
+        return ArmMotionPlan(
+            stamp=wall_stamp(), feasible=plan.feasible, reason=(str(plan.reason.value) if plan.reason else "") +
+            (f": {plan.message}" if plan.message else ""),
+            names=plan.joints, times_s=plan.times_s, positions=plan.positions,
+            residual_m=_finite(getattr(ik, "position_error_m", math.nan)),
+            residual_rad=_finite(getattr(ik, "rotation_error_rad", math.nan)),
+            min_distance_m=_finite(getattr(ik, "min_distance_m", math.nan)),
+            iterations=int(getattr(ik, "iterations", 0) or 0), compute_time_s=plan.compute_time_s,
+            quality=plan.q_m, duration_s=plan.duration_s)
+
+    def _solve(self, request: ArmMotionRequest, q_init: np.ndarray, target: pin.SE3, params: IkParams,
+               speed: float):  # type: ignore[no-untyped-def]
+        arm = request.arm
+        try:
+            if request.kind == "reach":
+                problem: ReachProblem | TrajectoryProblem = ReachProblem(arm, target, q_init)
+            elif request.kind == "approach":
+                problem = TrajectoryProblem(arm, reach_path(frame_pose(q_init, arm), target), q_init)
+            else:
+                tilt = np.asarray(request.params.get("tilt_axis", [1.0, 0.0, 0.0]), dtype=float)
+                problem = TrajectoryProblem(arm, pouring_path(frame_pose(q_init, arm), target.translation, tilt), q_init)
+            return plan_motion(problem, params, speed)
+        except DomainError as exc:
+            return str(exc)
+
+    def _infeasible(self, reason: str) -> ArmMotionPlan:
+        self.counters["plans_infeasible"] += 1
+        return ArmMotionPlan(stamp=wall_stamp(), feasible=False, reason=reason, names=(), times_s=np.zeros(0),
+                             positions=np.zeros((0, 0)), residual_m=0.0, residual_rad=0.0, min_distance_m=0.0,
+                             iterations=0, compute_time_s=0.0)
+
+
+def _finite(value: object) -> float:
+    try:
+        v = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return 0.0
+    return v if math.isfinite(v) else 0.0
+
+
+if __name__ == "__main__":
+    main_for(IkActor)
