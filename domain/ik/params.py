@@ -12,7 +12,8 @@ from domain.ik.errors import IkInputError
 class IkParams:
     """Parameters of one IK call; N_collision and N_traj are the thesis's quality-time knobs (7.2.1).
 
-    n_collision: number of self-collision link pairs considered, the most relevant first [-].
+    n_collision: number of self-collision link pairs considered, the most relevant first; values
+        above the available 883 are clamped to it [-].
     n_traj: number of waypoints a trajectory is sampled into, both ends included [-].
     n_max: Newton-Raphson iterations allowed per waypoint (thesis N_max = 100) [-].
     margin_m: smallest allowed distance between considered link pairs [m].
