@@ -192,6 +192,7 @@ class SimActor(Actor):
             world = self.live.world
             times = np.asarray(cmd.times_s) / cmd.speed_scale
             if self.walker is not None:
+                world.check_trajectory(list(cmd.names), times, np.asarray(cmd.positions))  # limits, times, names
                 self.walker.move_joints(list(cmd.names), np.asarray(cmd.positions), times=times)
                 ends = world.time + float(times[-1]) if len(times) else world.time
             else:

@@ -47,12 +47,12 @@ class GroundingWorld:
 
 def tea_world() -> GroundingWorld:
     """The tea task's world (sim scene "table"): a 0.60 x 1.10 m table top at 0.72 m, a 0.2 m
-    plastic bottle and a 9 cm cup."""
+    plastic bottle and a 9 cm tall, 6 cm wide cup."""
     g = 9.81
     return GroundingWorld(
         supports={"table": SupportSurface("table", (0.72, 0.0), (0.30, 0.55), 0.72)},
         items={
             "plastic_bottle": ItemShape("plastic_bottle", 0.10, 0.03, empty_weight_n=0.03 * g),
-            "cup": ItemShape("cup", 0.045, 0.04, empty_weight_n=0.1 * g),
+            "cup": ItemShape("cup", 0.045, 0.03, empty_weight_n=0.1 * g),
         },
     )
