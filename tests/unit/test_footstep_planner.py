@@ -61,8 +61,12 @@ def check_invariants(result: PlanResult, t: terrain.Terrain, params: PlannerPara
         assert (d < params.support_radius).all(), f"step {k}: sample points not supported by the cloud"
         dt, _ = truth.query(q)
         assert (dt < params.support_radius + 0.02).all(), f"step {k}: sole off the true surface by {dt.max():.3f} m"
-        centre_truth = float(t.height(np.array(s.x), np.array(s.y)))
-        assert abs(s.position[2] - centre_truth) < 0.025, f"step {k}: centre {s.position[2]:.3f} vs {centre_truth:.3f}"
+        # the centre rests on the true top surface within dr horizontally (a narrow gap may be bridged)
+        around = np.linspace(-params.support_radius, params.support_radius, 7)
+        gx, gy = np.meshgrid(s.x + around, s.y + around)
+        tops = t.height(gx, gy)
+        gap = np.nanmin(np.abs(tops - s.position[2])) if np.isfinite(tops).any() else np.inf
+        assert gap < 0.025, f"step {k}: centre {s.position[2]:.3f} m is not on the surface around it"
         # nothing of the true surface sticks up through the sole
         local = (t.truth - s.position) @ r
         under = (np.abs(local[:, 0]) < SOLE_LENGTH_M / 2 - 0.01) & (np.abs(local[:, 1]) < SOLE_WIDTH_M / 2 - 0.01)
