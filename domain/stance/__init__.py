@@ -12,6 +12,7 @@ from domain.stance.grasps import (
     tool_pose,
 )
 from domain.stance.stand_location import (
+    Footprint,
     StanceCandidate,
     StancePlan,
     StanceSearch,
@@ -24,6 +25,7 @@ __all__ = [
     "Bottle",
     "Cup",
     "DoorHandle",
+    "Footprint",
     "Grasp",
     "StanceCandidate",
     "StanceError",

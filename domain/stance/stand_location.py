@@ -12,7 +12,9 @@ for the first of the first `grasps_per_stand` grasps that is feasible (or, with 
 N_traj = path_waypoints). Candidates whose shoulder is farther than `reach_m` from every grasp
 are rejected before any IK (cheap pre-filter). The answer is a StandPose, the goal handed to the
 footstep planner.
-Only self-collision is checked: the environment (table, door) is not modelled here.
+The environment enters only as keep-out footprints on the ground (`StanceSearch.obstacles`,
+e.g. the table or the door leaf): a stand pose closer than `robot_radius_m` to one is rejected
+before any IK. The IK itself checks self-collision only.
 """
 
 from __future__ import annotations
@@ -39,6 +41,30 @@ from domain.stance.standing import StandPose, standing_configuration
 
 
 @dataclass(frozen=True)
+class Footprint:
+    """A keep-out rectangle on the ground: centre (x, y) [m], half sizes [m], heading [rad]."""
+
+    x: float
+    y: float
+    half_x: float
+    half_y: float
+    yaw: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite([self.x, self.y, self.half_x, self.half_y, self.yaw]).all() and self.half_x > 0 and self.half_y > 0):
+            raise StanceInputError(f"Footprint must be finite with positive half sizes, got {self}")
+
+    def distance(self, x: float, y: float) -> float:
+        """Distance from a ground point to the rectangle, negative inside [m]."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        dx, dy = x - self.x, y - self.y
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        qx, qy = abs(lx) - self.half_x, abs(ly) - self.half_y
+        outside = math.hypot(max(qx, 0.0), max(qy, 0.0))
+        return outside if outside > 0 else max(qx, qy)
+
+
+@dataclass(frozen=True)
 class StanceSearch:
     """Search settings: ring distances [m], bearing half-span [rad] and count, heading offsets [rad], weights."""
 
@@ -53,6 +79,8 @@ class StanceSearch:
     w_balance: float = 0.5
     w_walk: float = 0.3
     reach_m: float = 0.9
+    obstacles: tuple[Footprint, ...] = ()
+    robot_radius_m: float = 0.2
     ik: IkParams = field(default_factory=lambda: IkParams(n_collision=30, n_max=40, time_limit_s=0.2))
 
     def __post_init__(self) -> None:
@@ -160,6 +188,10 @@ def plan_stand_location(
     shoulder = _shoulder_offset(arm)
     candidates = []
     for stand in candidate_stands(target_xy, from_xy, search):
+        blocked = [o for o in search.obstacles if o.distance(stand.x, stand.y) < search.robot_radius_m]
+        if blocked:
+            candidates.append(StanceCandidate(stand, -math.inf, -1, False, math.nan, math.nan, math.nan, "stand pose overlaps an obstacle"))
+            continue
         world_shoulder = stand.se3(ground_z).act(shoulder)
         if min(np.linalg.norm(g.translation - world_shoulder) for g in grasps) > search.reach_m:
             candidates.append(StanceCandidate(stand, -math.inf, -1, False, math.nan, math.nan, math.nan, "out of reach"))

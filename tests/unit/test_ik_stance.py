@@ -18,6 +18,7 @@ from domain.stance import (
     Bottle,
     Cup,
     DoorHandle,
+    Footprint,
     StanceInputError,
     StanceSearch,
     StandPose,
@@ -172,3 +173,28 @@ def test_stand_location_for_a_push_door_like_the_sim_scene() -> None:
     path = door_opening_path(grasp.tool, handle.pose.translation, handle.door_normal, handle.hinge_point, push=True)
     plan = plan_stand_location("right", [grasp.tool], np.zeros(2), path=path, search=StanceSearch(bearings=3))
     assert plan.feasible and plan.stand.x < 1.45  # in front of the door (the wall itself is not modelled)
+
+
+@settings(max_examples=100, deadline=None)
+@given(x=st.floats(-2, 2), y=st.floats(-2, 2), yaw=st.floats(-3, 3))
+def test_footprint_distance(x: float, y: float, yaw: float) -> None:
+    box = Footprint(0.5, -0.2, 0.3, 0.1, yaw)
+    d = box.distance(x, y)
+    c, s = math.cos(yaw), math.sin(yaw)
+    lx, ly = c * (x - 0.5) + s * (y + 0.2), -s * (x - 0.5) + c * (y + 0.2)
+    inside = abs(lx) <= 0.3 and abs(ly) <= 0.1
+    assert (d <= 0) == inside or abs(d) < 1e-12
+    assert d >= -0.1 - 1e-12  # never deeper than the half width
+    assert abs(d - box.distance(2 * 0.5 - x + 0.0, -0.4 - y)) < 1e-9  # symmetric about the centre
+
+
+def test_stand_location_keeps_off_the_table() -> None:
+    """The sim's tea table: top centred at (0.72, 0), half sizes 0.30 x 0.55; bottle at (0.5, 0.22)."""
+    table = Footprint(0.72, 0.0, 0.30, 0.55)
+    bottle = Bottle(pin.SE3(np.eye(3), np.array([0.5, 0.22, 0.72])), radius_m=0.03, height_m=0.2)
+    grasps = [g.tool for g in grasp_candidates(bottle, np.array([-0.5, 0.0]))]
+    search = StanceSearch(obstacles=(table,), bearings=3)
+    plan = plan_stand_location("left", grasps, np.array([-0.5, 0.0]), search=search)
+    assert plan.feasible
+    assert table.distance(plan.stand.x, plan.stand.y) >= search.robot_radius_m
+    assert any(c.reason == "stand pose overlaps an obstacle" for c in plan.candidates)
