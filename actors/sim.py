@@ -66,6 +66,7 @@ class SimActor(Actor):
     DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {
         "scene": "flat",
         "seed": 0,
+        "robot_start": [],
         "speed": 1.0,
         "controller": "walking",
         "rates": {},
@@ -100,12 +101,16 @@ class SimActor(Actor):
         return await asyncio.get_running_loop().run_in_executor(self.pool, fn, *args)
 
     def _build(self) -> tuple[LiveSim, Any]:
-        world = SimWorld(scene=str(self.params["scene"]), seed=int(self.params["seed"]))
+        start = [float(v) for v in self.params["robot_start"]]
+        world = SimWorld(scene=str(self.params["scene"]), seed=int(self.params["seed"]),
+                         robot_start=(start[0], start[1], start[2]) if len(start) == 3 else None)
         walker = None
         if self.params["controller"] == "walking":
-            from sim.walking.scenarios import attach
+            from sim.walking.controller import WalkingController
 
-            walker = attach(world)
+            x, y, yaw = (start if len(start) == 3 else [float(v) for v in world.scene.robot_start])[:3]
+            walker = WalkingController(start_pose=(x, y, yaw))  # odometry starts where the robot was put
+            world.set_controller(walker)
         live = LiveSim(world)
         live.pacer.set_speed(float(self.params["speed"]), world.time, time.time())
         for stream, rate in dict(self.params["rates"]).items():
