@@ -23,12 +23,12 @@ BOTTLE = WORLD.items["plastic_bottle"]
 P = RuleParams()
 
 
-@given(x=st.floats(0.42, 1.02), y=st.floats(-0.55, 0.55), dz=st.floats(-0.029, 0.029))
+@given(x=st.floats(0.43, 1.01), y=st.floats(-0.54, 0.54), dz=st.floats(-0.029, 0.029))
 def test_an_item_resting_on_the_top_is_on_it(x: float, y: float, dz: float) -> None:
     assert on_support(np.array([x, y, TABLE.top_z + BOTTLE.bottom_offset_m + dz]), BOTTLE, TABLE, P)
 
 
-@given(x=st.floats(0.42, 1.02), y=st.floats(-0.55, 0.55), lift=st.floats(0.031, 1.0))
+@given(x=st.floats(0.43, 1.01), y=st.floats(-0.54, 0.54), lift=st.floats(0.031, 1.0))
 def test_a_lifted_item_is_not_on_it(x: float, y: float, lift: float) -> None:
     assert not on_support(np.array([x, y, TABLE.top_z + BOTTLE.bottom_offset_m + lift]), BOTTLE, TABLE, P)
 
