@@ -154,3 +154,16 @@ def test_state_written_as_pddl_parses_back_to_the_same_state(tea: TaskModel) -> 
     text = state_as_problem(tea, state, tea.goal)
     back = load_task((PDDL / "domain.pddl").read_text(), text)
     assert back.init == state and back.goal == tea.goal
+
+
+def test_door_task_plans_walk_grasp_turn_open_release() -> None:
+    door_dir = PDDL.parent / "door"
+    door = load_task((door_dir / "domain.pddl").read_text(), (door_dir / "problem.pddl").read_text())
+    result = ClassicalPlanner(door).plan(door.init, door.goal)
+    assert result.found
+    names = [a.name for a in result.actions]
+    assert names == ["walk_to", "grasp_handle", "turn_handle", "open_door", "release_handle"]
+    final = execute(door, door.init, result.actions)
+    assert all(lit.holds(final) for lit in door.goal)
+    grasp = door.ground("grasp_handle", result.actions[1].args)
+    assert [str(x) for x in grasp.on] == ["(at door_front)"]
