@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+from dataclasses import replace
 
 import coal
 import numpy as np
@@ -214,6 +215,8 @@ def _classify(outcome: SolveOutcome, params: IkParams) -> tuple[Infeasibility | 
         return Infeasibility.TARGET_IN_COLLISION, f"self-collision avoidance blocks the target; {residual}"
     if outcome.balance_bound:
         return Infeasibility.BALANCE, f"reaching further would move the CoM out of the support polygon; {residual}"
+    if outcome.base_bound:
+        return Infeasibility.BALANCE, f"reaching further would move the pelvis more than {params.max_base_shift_m} m; {residual}"
     return Infeasibility.UNREACHABLE, f"target not reached in {outcome.iterations} iterations; {residual}"
 
 
@@ -249,7 +252,19 @@ def _solve_one(
         )
     outcome = s.solve_pose(q_red, hand, target, cons, params, deadline, frozen)
     reason, message = _classify(outcome, params)
+    fallback = params.fallback_leg_weight
+    if reason in _RETRIABLE and fallback is not None and fallback < params.leg_weight:
+        # the still-legs metric failed: let the legs move more (hips back, lean) and try again
+        retry_params = replace(params, leg_weight=fallback)
+        retry = s.solve_pose(q_red, hand, target, cons, retry_params, deadline, frozen)
+        retry = replace(retry, iterations=retry.iterations + outcome.iterations)
+        retry_reason, retry_message = _classify(retry, retry_params)
+        if retry_reason is None or retry.evaluation.position_error_m < outcome.evaluation.position_error_m:
+            outcome, reason, message = retry, retry_reason, retry_message
     return _result(s, q_full_ref, outcome, reason, message, started, q_full_ref)
+
+
+_RETRIABLE = (Infeasibility.BALANCE, Infeasibility.UNREACHABLE, Infeasibility.TARGET_IN_COLLISION)
 
 
 def _prepare(ik: IkModel, arm: str, frame: str, q_init: object) -> tuple[int, np.ndarray]:

@@ -34,6 +34,12 @@ class IkParams:
     time_limit_s: wall-clock budget of one call; exceeding it gives an infeasible TIMEOUT answer [s].
     leg_weight / torso_weight: cost of moving a leg joint (and the floating base) or a torso joint
         relative to an arm joint in the least-norm metric [-]; higher keeps the body still.
+    max_base_shift_m: the pelvis may move at most this far in world x and y from q_init (a task
+        interval; None: unbounded). Whole-body sway beyond a few cm is what the simulated
+        standing balance cannot follow [m].
+    fallback_leg_weight: when a waypoint fails with the legs at leg_weight (balance, unreachable,
+        blocked), it is solved again from the same start with this lighter leg weight (None: no
+        retry); more sway, more reach [-].
     move_other_arm: let the arm that does not carry the task move too (for balance); off by
         default, which keeps the other arm still and the motion predictable.
     """
@@ -57,6 +63,8 @@ class IkParams:
     time_limit_s: float = 2.0
     leg_weight: float = 300.0
     torso_weight: float = 3.0
+    fallback_leg_weight: float | None = None
+    max_base_shift_m: float | None = 0.02
     move_other_arm: bool = False
 
     def __post_init__(self) -> None:
@@ -87,10 +95,16 @@ class IkParams:
             raise IkInputError(f"IkParams.com_mode must be 'interval' or 'hold', got {self.com_mode!r}")
         if not 0 < self.damper_gain <= 1:
             raise IkInputError(f"IkParams.damper_gain must be in (0, 1], got {self.damper_gain}")
-        for name in ("leg_weight", "torso_weight"):
+        for name in ("leg_weight", "torso_weight", "fallback_leg_weight"):
             value = getattr(self, name)
+            if value is None and name == "fallback_leg_weight":
+                continue
             if not (math.isfinite(value) and value > 0):
                 raise IkInputError(f"IkParams.{name} must be a finite positive number, got {value}")
+        if self.max_base_shift_m is not None and not (
+            math.isfinite(self.max_base_shift_m) and self.max_base_shift_m > 0
+        ):
+            raise IkInputError(f"IkParams.max_base_shift_m must be None or > 0, got {self.max_base_shift_m}")
         for name in ("com_margin_m", "damping", "posture_gain"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):

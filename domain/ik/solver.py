@@ -36,6 +36,8 @@ from domain.ik.tasks import frame_error, frame_task_jacobian
 ACTIVE_SET_ROUNDS = 4
 COM_INFLUENCE_M = 0.03
 """Support-polygon edges closer than com_margin + this to the CoM enter the active set [m]."""
+BASE_INFLUENCE_M = 0.02
+"""The pelvis bound enters the active set when the base is within this of it [m]."""
 LM_FACTOR = 0.02
 """Sugihara damping E = LM_FACTOR |e|^2 (thesis-era LM uses 1/2; measured: 0.02 converges in fewer iterations) [-]."""
 DAMPER_BUFFER_M = 0.002
@@ -79,6 +81,7 @@ class SolveOutcome:
     blocked_by_collision: bool
     acceptable: bool
     balance_bound: bool = False
+    base_bound: bool = False
 
 
 _GJK_GUESS = np.array([1.0, 0.0, 0.0])
@@ -258,6 +261,7 @@ class WholeBodySolver:
         stall = 0
         blocked = False
         balance_bound = False
+        base_bound = False
         timed_out = False
         converged = False
         iterations = 0
@@ -327,6 +331,21 @@ class WholeBodySolver:
             near_rows = {int(k): self.distance_row(int(k)) for k in near}
             near_rhs = {int(k): -params.damper_gain * (distances[k] - safe) for k in near}
             active: list[int] = [k for k in near_rhs if distances[k] < safe]
+            if params.max_base_shift_m is not None:
+                # pelvis task interval: the base may move at most max_base_shift_m in x and y
+                rot = self.data.oMi[1].rotation
+                shift = q[:2] - cons.q_reference[:2]
+                for axis in (0, 1):
+                    for sign in (1.0, -1.0):
+                        slack = params.max_base_shift_m - sign * float(shift[axis])
+                        if slack < BASE_INFLUENCE_M:
+                            key = -100 - 2 * axis - (0 if sign > 0 else 1)
+                            row = np.zeros(nv)
+                            row[:3] = -sign * rot[axis]
+                            near_rows[key] = row
+                            near_rhs[key] = -slack
+                            if slack < 0:
+                                active.append(key)
             if params.com_mode == "interval":
                 # task interval (Gienger et al. [129]): the CoM may move freely inside the support
                 # polygon shrunk by com_margin; edges it comes near become inequality rows
@@ -364,7 +383,8 @@ class WholeBodySolver:
                     break
                 active.extend(violated)
             blocked = any(k >= 0 and self._distal[k] for k in active)
-            balance_bound = any(k < 0 for k in active)
+            balance_bound = any(-100 < k < 0 for k in active)
+            base_bound = any(k <= -100 for k in active)
             peak = float(np.abs(dq).max())
             if peak > params.max_step_rad:
                 dq *= params.max_step_rad / peak
@@ -384,4 +404,5 @@ class WholeBodySolver:
             blocked_by_collision=blocked,
             acceptable=best[0] < math.inf,
             balance_bound=balance_bound,
+            base_bound=base_bound,
         )

@@ -8,8 +8,9 @@ half-sitting posture placed there: infeasible candidates score -inf; feasible on
   + w_limits    * clip(joint-limit margin / 0.25, 0, 1)
   + w_balance   * clip(CoM margin / 0.05, 0, 1)
   - w_walk      * distance from the robot's current stand pose [m],
-for the first of the first `grasps_per_stand` grasps that is feasible (or, with a path, the whole trajectory at
-N_traj = path_waypoints). Candidates whose shoulder is farther than `reach_m` from every grasp
+for the first of the first `grasps_per_stand` grasps that is feasible — the whole approach
+(`reach_path` from the hand's start pose to the grasp, N_traj = path_waypoints) when
+`check_approach`, else the grasp pose alone — or, with a path, the whole trajectory. Candidates whose shoulder is farther than `reach_m` from every grasp
 are rejected before any IK (cheap pre-filter). The answer is a StandPose, the goal handed to the
 footstep planner.
 The environment enters only as keep-out footprints on the ground (`StanceSearch.obstacles`,
@@ -32,7 +33,9 @@ from domain.ik import (
     IkResult,
     ReachProblem,
     TrajectoryProblem,
+    frame_pose,
     load_ik_model,
+    reach_path,
     solve_reach,
     solve_trajectory,
 )
@@ -79,6 +82,8 @@ class StanceSearch:
     w_balance: float = 0.5
     w_walk: float = 0.3
     reach_m: float = 0.9
+    check_approach: bool = True
+    approach_m: float = 0.10
     obstacles: tuple[Footprint, ...] = ()
     robot_radius_m: float = 0.2
     ik: IkParams = field(default_factory=lambda: IkParams(n_collision=30, n_max=40, time_limit_s=0.2))
@@ -208,11 +213,19 @@ def plan_stand_location(
         best: StanceCandidate | None = None
         last_reason = ""
         for k, grasp in enumerate(grasps[: search.grasps_per_stand]):
-            r = solve_reach(ReachProblem(arm, grasp, q0), search.ik)
-            if not r.feasible:
-                last_reason = r.message
+            if search.check_approach:
+                approach = reach_path(frame_pose(q0, arm), grasp, search.approach_m)
+                traj = solve_trajectory(
+                    TrajectoryProblem(arm, approach, q0), replace(search.ik, n_traj=search.path_waypoints)
+                )
+                results, ok, why = traj.waypoints, traj.feasible, traj.message
+            else:
+                r = solve_reach(ReachProblem(arm, grasp, q0), search.ik)
+                results, ok, why = (r,), r.feasible, r.message
+            if not ok:
+                last_reason = why
                 continue
-            score, d, j, c = _score([r], stand, current, search)
+            score, d, j, c = _score(results, stand, current, search)
             best = StanceCandidate(stand, score, k, True, d, j, c, "")
             break
         candidates.append(best or StanceCandidate(stand, -math.inf, -1, False, math.nan, math.nan, math.nan, last_reason))

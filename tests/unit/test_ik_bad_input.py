@@ -97,7 +97,7 @@ def test_target_behind_the_body_is_blocked_by_self_collision() -> None:
     target = pin.SE3(start.rotation, q0[:3] + np.array([0.05, -0.30, -0.05]))
     r = solve_reach(ReachProblem("left", target, q0), IkParams(n_collision=200))
     assert not r.feasible
-    assert r.reason in (Infeasibility.TARGET_IN_COLLISION, Infeasibility.UNREACHABLE)
+    assert r.reason in (Infeasibility.TARGET_IN_COLLISION, Infeasibility.UNREACHABLE, Infeasibility.BALANCE)
     assert r.min_distance_m >= 0.01
 
 

@@ -122,3 +122,15 @@ def test_answers_do_not_depend_on_earlier_calls() -> None:
     again = solve_reach(problem, params)
     assert again.reason == first.reason and again.iterations == first.iterations
     assert np.array_equal(again.q, first.q)
+
+
+def test_pelvis_stays_within_its_interval() -> None:
+    q0 = standing_q()
+    start = frame_pose(q0, "left")
+    for offset in ([0.35, -0.1, 0.3], [0.3, 0.2, -0.2], [0.1, -0.35, 0.2]):
+        target = pin.SE3(start.rotation, start.translation + np.array(offset))
+        for bound in (0.02, 0.05):
+            r = solve_reach(ReachProblem("left", target, q0), IkParams(max_base_shift_m=bound))
+            assert np.abs(r.q[:2] - q0[:2]).max() <= bound + 1e-3
+            if not r.feasible:
+                assert r.reason is not None and r.message
