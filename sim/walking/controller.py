@@ -110,6 +110,7 @@ class WalkingController:
         self._err_rate = np.zeros(2)
         self._last_t: float | None = None
         self._walk_steps: dict[int, list[Footstep]] = {}
+        self._conform: dict[str, tuple[np.ndarray, float, float]] = {}
         self._plan_map: tuple[float, np.ndarray] = (0.0, np.zeros(2))
         self._q_prev: np.ndarray | None = None
         self._leg_idx = np.array([_J[j] for s in ("left", "right") for j in talos.LEG_JOINTS[s]])
@@ -225,7 +226,7 @@ class WalkingController:
         t_pattern = clock()
 
         p = self.params
-        feet = self._schedule.feet_at(t)
+        feet = self._conformed(t, self._schedule.feet_at(t))
         com = self._com_reference(t)
         self.com_reference = com
         self.zmp_measured, _ = measured_zmp(forces, feet)
@@ -424,6 +425,24 @@ class WalkingController:
         out[legs] -= ratio * (np.asarray(reading.dq)[legs] - dq_des[legs])
         return out
 
+    def _conformed(self, t: float, feet: dict) -> dict:
+        """Feet that landed tilted keep their measured tilt and height (blended in over 0.1 s),
+        until the next swing of that foot blends it out again before landing."""
+        if not self._conform:
+            return feet
+        phase = self._schedule.phase_at(t) if self._schedule else None
+        out = dict(feet)
+        for side, (r_err, dz, t0) in list(self._conform.items()):
+            w = min_jerk((t - t0) / 0.1)
+            if phase is not None and phase.kind == SINGLE and phase.swing == side:
+                w *= 1.0 - min_jerk((t - phase.t_start) / (0.5 * phase.duration))
+                if t - phase.t_start >= 0.5 * phase.duration:
+                    del self._conform[side]
+                    continue
+            pos, rot = feet[side]
+            out[side] = (pos + np.array([0.0, 0.0, w * dz]), rot @ rotation_exp(w * rotation_log(r_err)))
+        return out
+
     def _upper_body(self, t: float) -> np.ndarray:
         posture = self._posture
         for traj, t0 in self._trajectories:
@@ -455,7 +474,7 @@ class WalkingController:
         total = sum(f.load for f in self.forces.values())
         elapsed = t - phase.t_start
         loaded = ff is not None and ff.load > max(LOAD_MIN_N, 0.4 * total)
-        deadline = min(phase.duration if math.isfinite(phase.duration) else 0.3, 0.3)
+        deadline = min(0.8 * phase.duration if math.isfinite(phase.duration) else 0.3, 0.3)
         if not (loaded or elapsed >= deadline):
             return
         self._pending_landing = None
@@ -472,6 +491,11 @@ class WalkingController:
         )
         with self._lock:
             self._landed.append(landed)
+        if err > self.params.tilt_accept_rad and self._schedule is not None:
+            # the sole rests tilted (cable, bump): hold it as it lies instead of forcing it flat,
+            # which would rock it on the obstacle
+            plan_p, plan_r = self._schedule.feet_at(t)[step.side]
+            self._conform[step.side] = (plan_r.T @ rot, float(pos[2] - plan_p[2]), t)
         if self.params.landing_correction and self._schedule is not None:
             self._reanchor(t, phase, pos, rot)
 
@@ -482,8 +506,10 @@ class WalkingController:
         keep their targets: nothing jumps."""
         steps = self._walk_steps.get(phase.walk_id)
         step = phase.footstep
-        if steps is None or step is None:
-            return
+        now = self._schedule.phase_at(t) if self._schedule is not None else None
+        if (steps is None or step is None or now is None or now.kind != DOUBLE
+                or now.step_index != phase.step_index or now.walk_id != phase.walk_id):
+            return  # only while the double support after this landing is under way
         g = self.params.landing_correction_gain
         theta, trans = self._plan_map
         planned_yaw = yaw_of(step.rotation) + theta

@@ -26,7 +26,8 @@ class WalkingParams:
     [N m/rad] (the leg servos' stiffness); landing_correction: after each landing the stance
     foot's target moves to where odometry found it, and the next swing of that foot lands on the
     planned pose again, so landing errors do not accumulate (the heading fully, the position
-    scaled by landing_correction_gain [-]).
+    scaled by landing_correction_gain [-]); tilt_accept_rad [rad]: (experimental, off by default) a sole landing more
+    tilted than this against the plan (a cable, a bump) is held as it lies until it swings again.
     """
 
     step_duration_s: float = 0.9
@@ -45,11 +46,12 @@ class WalkingParams:
     foot_damping_time_s: float = 0.5
     attitude_gain: float = 0.0
     com_admittance: float = 0.0
-    servo_damping_s: float = 0.01
+    servo_damping_s: float = 0.02
     sag_compensation: float = 1.0
     servo_kp_leg: float = 3000.0
     landing_correction: bool = True
     landing_correction_gain: float = 1.0
+    tilt_accept_rad: float = 1.0
 
     def __post_init__(self) -> None:
         if not 0.3 <= self.step_duration_s <= 10.0:
