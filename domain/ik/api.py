@@ -17,6 +17,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
+from domain.ik.environment import BoxObstacle, Environment, bounding_radii
 from domain.ik.errors import IkInputError
 from domain.ik.ik_model import ARMS, IkModel, load_ik_model, tool_frame
 from domain.ik.params import IkParams
@@ -115,24 +116,22 @@ def _constraints(s: WholeBodySolver, q: np.ndarray, params: IkParams) -> Constra
     )
 
 
-def _bounding_radius(geometry: coal.CollisionGeometry) -> float:
-    """Radius of a sphere about the geometry's origin that contains it [m]."""
-    geometry.computeLocalAABB()
-    box = geometry.aabb_local
-    corners = np.abs(np.array([box.min_, box.max_]))
-    return float(np.linalg.norm(corners.max(axis=0)))
-
-
 _RADII: dict[int, np.ndarray] = {}
+
+
+def _radii(s: WholeBodySolver) -> np.ndarray:
+    geom = s.ik.collision
+    radii = _RADII.get(id(geom))
+    if radii is None:
+        radii = bounding_radii(geom)
+        _RADII[id(geom)] = radii
+    return radii
 
 
 def _target_in_body(s: WholeBodySolver, arm: str, target: pin.SE3) -> str | None:
     """Name of a body geometry (not of the moving arm) that the target point lies in, else None."""
     geom = s.ik.collision
-    radii = _RADII.get(id(geom))
-    if radii is None:
-        radii = np.array([_bounding_radius(o.geometry) for o in geom.geometryObjects])
-        _RADII[id(geom)] = radii
+    radii = _radii(s)
     pin.updateGeometryPlacements(s.model, s.data, geom, s.gdata)
     probe = coal.Sphere(TARGET_PROBE_RADIUS_M)
     probe_tf = coal.Transform3s(np.eye(3), target.translation)
@@ -191,6 +190,8 @@ def _result(
         closest_pair=pair,
         iterations=outcome.iterations,
         compute_time_s=elapsed,
+        min_obstacle_distance_m=ev.obstacle_distance_m,
+        closest_obstacle=ev.closest_obstacle,
     )
 
 
@@ -207,12 +208,17 @@ def _classify(outcome: SolveOutcome, params: IkParams) -> tuple[Infeasibility | 
         return None, ""
     if outcome.timed_out:
         return Infeasibility.TIMEOUT, f"time limit {params.time_limit_s} s reached after {outcome.iterations} iterations; {residual}"
-    if ev.feet_error_m > params.feet_tolerance_m or ev.com_margin_m < params.com_margin_m - 1e-3:
-        return Infeasibility.BALANCE, f"feet or CoM constraint not met (feet {ev.feet_error_m * 1e3:.1f} mm, CoM margin {ev.com_margin_m * 1e3:.1f} mm); {residual}"
     if ev.min_distance_m < params.margin_m:
         return Infeasibility.SELF_COLLISION, f"a considered pair is {ev.min_distance_m * 1e3:.1f} mm apart (margin {params.margin_m * 1e3:.0f} mm); {residual}"
+    if ev.obstacle_distance_m < params.margin_m:
+        a, b = ev.closest_obstacle
+        return Infeasibility.OBSTACLE_COLLISION, f"{a} is {ev.obstacle_distance_m * 1e3:.1f} mm from obstacle {b} (margin {params.margin_m * 1e3:.0f} mm); {residual}"
+    if ev.feet_error_m > params.feet_tolerance_m or ev.com_margin_m < params.com_margin_m - 1e-3:
+        return Infeasibility.BALANCE, f"feet or CoM constraint not met (feet {ev.feet_error_m * 1e3:.1f} mm, CoM margin {ev.com_margin_m * 1e3:.1f} mm); {residual}"
     if outcome.blocked_by_collision:
         return Infeasibility.TARGET_IN_COLLISION, f"self-collision avoidance blocks the target; {residual}"
+    if outcome.obstacle_blocked:
+        return Infeasibility.TARGET_IN_COLLISION, f"obstacle {ev.closest_obstacle[1]} blocks the target; {residual}"
     if outcome.balance_bound:
         return Infeasibility.BALANCE, f"reaching further would move the CoM out of the support polygon; {residual}"
     if outcome.base_bound:
@@ -231,10 +237,14 @@ def _solve_one(
     params: IkParams,
     deadline: float,
     started: float,
+    env: Environment | None = None,
 ) -> IkResult:
     hit = _target_in_body(s, arm, target) if s.ik.model.frames[hand].name == tool_frame(arm) else None
+    if hit is None and env:
+        inside = env.contains(target.translation, TARGET_PROBE_RADIUS_M)
+        hit = f"obstacle {inside}" if inside is not None else None
     if hit is not None:
-        distances = s.update(q_red, with_distances=True)
+        distances = s.update(q_red, with_distances=True, placements=True)
         outcome = SolveOutcome(
             q=q_red, evaluation=s.evaluate(q_red, hand, target, cons, distances), iterations=0,
             converged=False, timed_out=False, blocked_by_collision=True, acceptable=False,
@@ -250,13 +260,13 @@ def _solve_one(
         frozen = np.array(
             [s.model.joints[j].idx_v for j in sorted(_arm_chain_joints(s.model, other))], dtype=int
         )
-    outcome = s.solve_pose(q_red, hand, target, cons, params, deadline, frozen)
+    outcome = s.solve_pose(q_red, hand, target, cons, params, deadline, frozen, env)
     reason, message = _classify(outcome, params)
     fallback = params.fallback_leg_weight
     if reason in _RETRIABLE and fallback is not None and fallback < params.leg_weight:
         # the still-legs metric failed: let the legs move more (hips back, lean) and try again
         retry_params = replace(params, leg_weight=fallback)
-        retry = s.solve_pose(q_red, hand, target, cons, retry_params, deadline, frozen)
+        retry = s.solve_pose(q_red, hand, target, cons, retry_params, deadline, frozen, env)
         retry = replace(retry, iterations=retry.iterations + outcome.iterations)
         retry_reason, retry_message = _classify(retry, retry_params)
         if retry_reason is None or retry.evaluation.position_error_m < outcome.evaluation.position_error_m:
@@ -265,6 +275,18 @@ def _solve_one(
 
 
 _RETRIABLE = (Infeasibility.BALANCE, Infeasibility.UNREACHABLE, Infeasibility.TARGET_IN_COLLISION)
+
+
+def _environment(s: WholeBodySolver, obstacles: object) -> Environment | None:
+    if obstacles is None or obstacles == ():
+        return None
+    try:
+        items = tuple(obstacles)  # type: ignore[arg-type]
+    except TypeError:
+        raise _Answer(Infeasibility.INVALID_INPUT, "obstacles must be a sequence of BoxObstacle") from None
+    if not all(isinstance(o, BoxObstacle) for o in items):
+        raise _Answer(Infeasibility.INVALID_INPUT, "obstacles must be a sequence of BoxObstacle")
+    return Environment(items, s.ik.collision, _radii(s)) if items else None
 
 
 def _prepare(ik: IkModel, arm: str, frame: str, q_init: object) -> tuple[int, np.ndarray]:
@@ -287,6 +309,7 @@ def solve_reach(problem: ReachProblem, params: IkParams | None = None) -> IkResu
     try:
         hand, q_full = _prepare(s.ik, problem.arm, problem.frame, problem.q_init)
         target = _check_target(problem.target, "target")
+        env = _environment(s, problem.obstacles)
     except _Answer as answer:
         try:
             fallback = _check_q(s.ik, problem.q_init)
@@ -296,7 +319,7 @@ def solve_reach(problem: ReachProblem, params: IkParams | None = None) -> IkResu
     q_red = _clip_to_limits(s.ik, s.ik.reduce(q_full))
     cons = _constraints(s, q_red, params)
     return _solve_one(
-        s, q_red, q_full, hand, problem.arm, target, cons, params, started + params.time_limit_s, started
+        s, q_red, q_full, hand, problem.arm, target, cons, params, started + params.time_limit_s, started, env
     )
 
 
@@ -308,6 +331,7 @@ def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None)
     empty = np.zeros((0, 4, 4))
     try:
         hand, q_full = _prepare(s.ik, problem.arm, problem.frame, problem.q_init)
+        env = _environment(s, problem.obstacles)
         try:
             targets = sample_path(problem.path, params.n_traj)
         except (IkInputError, AttributeError, TypeError, ValueError) as err:
@@ -328,7 +352,7 @@ def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None)
     message = ""
     for k, target in enumerate(targets):
         t0 = time.perf_counter()
-        res = _solve_one(s, q_red, q_full, hand, problem.arm, target, cons, params, deadline, t0)
+        res = _solve_one(s, q_red, q_full, hand, problem.arm, target, cons, params, deadline, t0, env)
         results.append(res)
         if not res.feasible:
             reason, message = res.reason, f"waypoint {k} of {len(targets)}: {res.message}"

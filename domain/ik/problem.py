@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from domain.ik.environment import BoxObstacle
 from domain.ik.paths import EndEffectorPath
 
 
@@ -19,12 +20,14 @@ class ReachProblem:
     q_init: full TALOS configuration (free flyer xyz + quaternion xyzw, then joints) [m, rad];
         the feet stay where they are in q_init and the CoM stays over them.
     frame: 'tool' for the grasp centre of the arm's hand, or a frame name of the arm's chain.
+    obstacles: static boxes (table top, door leaf) every robot link must keep `margin_m` from.
     """
 
     arm: str
     target: pin.SE3
     q_init: np.ndarray
     frame: str = "tool"
+    obstacles: tuple[BoxObstacle, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -35,3 +38,4 @@ class TrajectoryProblem:
     path: EndEffectorPath
     q_init: np.ndarray
     frame: str = "tool"
+    obstacles: tuple[BoxObstacle, ...] = ()

@@ -14,6 +14,7 @@ class Infeasibility(StrEnum):
     UNREACHABLE = "unreachable"
     TARGET_IN_COLLISION = "target_in_collision"
     SELF_COLLISION = "self_collision"
+    OBSTACLE_COLLISION = "obstacle_collision"
     BALANCE = "balance"
     INVALID_INPUT = "invalid_input"
     UNKNOWN_ARM = "unknown_arm"
@@ -36,6 +37,8 @@ class IkResult:
     closest_pair: geometry names of that pair ("", "") if none.
     iterations: Newton-Raphson iterations spent [-].
     compute_time_s: wall-clock time of the call [s].
+    min_obstacle_distance_m / closest_obstacle: smallest robot-obstacle distance computed at q
+        (inf if no obstacle, or none near) and the (robot geometry, obstacle) names [m].
     """
 
     feasible: bool
@@ -50,6 +53,8 @@ class IkResult:
     closest_pair: tuple[str, str]
     iterations: int
     compute_time_s: float
+    min_obstacle_distance_m: float = float("inf")
+    closest_obstacle: tuple[str, str] = ("", "")
 
 
 @dataclass(frozen=True)

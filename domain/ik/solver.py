@@ -22,11 +22,12 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
 
+from domain.ik.environment import Environment, ObstacleHit
 from domain.ik.ik_model import IkModel
 from domain.ik.joint_limits import limit_gradient, wln_weights
 from domain.ik.params import IkParams
@@ -37,6 +38,8 @@ ACTIVE_SET_ROUNDS = 4
 COM_INFLUENCE_M = 0.03
 """Support-polygon edges closer than com_margin + this to the CoM enter the active set [m]."""
 BASE_INFLUENCE_M = 0.02
+OBSTACLE_KEY = 10_000
+"""Active-set keys from here on are robot-obstacle pairs (below: self-collision pairs)."""
 """The pelvis bound enters the active set when the base is within this of it [m]."""
 LM_FACTOR = 0.02
 """Sugihara damping E = LM_FACTOR |e|^2 (thesis-era LM uses 1/2; measured: 0.02 converges in fewer iterations) [-]."""
@@ -67,6 +70,8 @@ class Evaluation:
     com_margin_m: float
     min_distance_m: float
     closest_pair: int
+    obstacle_distance_m: float = math.inf
+    closest_obstacle: tuple[str, str] = ("", "")
 
 
 @dataclass(frozen=True)
@@ -82,6 +87,7 @@ class SolveOutcome:
     acceptable: bool
     balance_bound: bool = False
     base_bound: bool = False
+    obstacle_blocked: bool = False
 
 
 _GJK_GUESS = np.array([1.0, 0.0, 0.0])
@@ -172,14 +178,18 @@ class WholeBodySolver:
             request.cached_gjk_guess = _GJK_GUESS
             request.cached_support_func_guess = _SUPPORT_GUESS
 
-    def update(self, q: np.ndarray, with_distances: bool) -> np.ndarray:
-        """Kinematics, Jacobians and (optionally) the distances of the active pairs at q."""
+    def update(self, q: np.ndarray, with_distances: bool, placements: bool = False) -> np.ndarray:
+        """Kinematics, Jacobians and (optionally) the distances of the active pairs at q.
+
+        placements: also update the hull placements (needed for obstacle distances).
+        """
         pin.computeJointJacobians(self.model, self.data, q)
         pin.updateFramePlacements(self.model, self.data)
         self._jcache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._jcom = pin.jacobianCenterOfMass(self.model, self.data, True)
-        if with_distances and self._active_pairs > 0:
+        if placements or (with_distances and self._active_pairs > 0):
             pin.updateGeometryPlacements(self.model, self.data, self.ik.collision, self.gdata)
+        if with_distances and self._active_pairs > 0:
             pin.computeDistances(self.ik.collision, self.gdata)
             results = self.gdata.distanceResults
             return np.array([results[k].min_distance for k in range(self._active_pairs)])
@@ -192,6 +202,18 @@ class WholeBodySolver:
             cached = (j, self.data.oMi[joint].translation.copy())
             self._jcache[joint] = cached
         return cached
+
+    def point_row(self, joint: int, point: np.ndarray, normal: np.ndarray) -> np.ndarray:
+        """Row n . v_point (nv,) for a point attached to `joint` (0: the world, a zero row)."""
+        row = np.zeros(self.model.nv)
+        if joint == 0:
+            return row
+        jac, origin = self._joint_jacobian(joint)
+        r = point - origin
+        r_x_n = np.array(
+            [r[1] * normal[2] - r[2] * normal[1], r[2] * normal[0] - r[0] * normal[2], r[0] * normal[1] - r[1] * normal[0]]
+        )
+        return normal @ jac[:3] + r_x_n @ jac[3:]
 
     def distance_row(self, k: int) -> np.ndarray:
         """Jacobian row of pair k's distance at the last `update` (distances on).
@@ -246,6 +268,7 @@ class WholeBodySolver:
         params: IkParams,
         deadline: float,
         frozen_v: np.ndarray | None = None,
+        env: Environment | None = None,
     ) -> SolveOutcome:
         """Iterate from reduced configuration q0 towards `target` for frame `hand`.
 
@@ -262,18 +285,24 @@ class WholeBodySolver:
         blocked = False
         balance_bound = False
         base_bound = False
+        obstacle_blocked = False
         timed_out = False
         converged = False
         iterations = 0
         identity = np.eye(nv)
         while True:
-            distances = self.update(q, with_distances=True)
+            distances = self.update(q, with_distances=True, placements=bool(env))
             ev = self.evaluate(q, hand, target, cons, distances)
+            hits: list[ObstacleHit] = []
+            if env:
+                hits, env_min, env_names = env.hits(self.gdata.oMg, params.influence_m)
+                ev = replace(ev, obstacle_distance_m=env_min, closest_obstacle=env_names)
             score = ev.position_error_m + 0.1 * ev.rotation_error_rad
             ok_constraints = (
                 ev.feet_error_m <= params.feet_tolerance_m
                 and ev.com_margin_m >= params.com_margin_m - 1e-3
                 and ev.min_distance_m >= params.margin_m
+                and ev.obstacle_distance_m >= params.margin_m
             )
             improved = best is None or score < 0.99 * best[0]
             if ok_constraints and (best is None or score < best[0]):
@@ -331,6 +360,14 @@ class WholeBodySolver:
             near_rows = {int(k): self.distance_row(int(k)) for k in near}
             near_rhs = {int(k): -params.damper_gain * (distances[k] - safe) for k in near}
             active: list[int] = [k for k in near_rhs if distances[k] < safe]
+            joints_of = self.ik.collision.geometryObjects
+            for i, hit in enumerate(hits):
+                # static obstacle: d' = -n . v_robot_point (coal's normal points from robot to box)
+                key = OBSTACLE_KEY + i
+                near_rows[key] = -self.point_row(joints_of[hit.geometry].parentJoint, hit.robot_point, hit.normal)
+                near_rhs[key] = -params.damper_gain * (hit.distance_m - safe)
+                if hit.distance_m < safe:
+                    active.append(key)
             if params.max_base_shift_m is not None:
                 # pelvis task interval: the base may move at most max_base_shift_m in x and y
                 rot = self.data.oMi[1].rotation
@@ -382,7 +419,8 @@ class WholeBodySolver:
                 if not violated:
                     break
                 active.extend(violated)
-            blocked = any(k >= 0 and self._distal[k] for k in active)
+            blocked = any(0 <= k < OBSTACLE_KEY and self._distal[k] for k in active)
+            obstacle_blocked = any(k >= OBSTACLE_KEY for k in active)
             balance_bound = any(-100 < k < 0 for k in active)
             base_bound = any(k <= -100 for k in active)
             peak = float(np.abs(dq).max())
@@ -391,9 +429,7 @@ class WholeBodySolver:
             q = pin.integrate(model, q, dq)
             q[self._joint_q] = np.clip(q[self._joint_q], self._lower, self._upper)
 
-        if best is None:
-            distances = self.update(q, with_distances=True)
-            ev = self.evaluate(q, hand, target, cons, distances)
+        if best is None:  # no iterate met the constraints: give the last one (ev is of this q)
             best = (math.inf, q.copy(), ev)
         return SolveOutcome(
             q=best[1],
@@ -405,4 +441,5 @@ class WholeBodySolver:
             acceptable=best[0] < math.inf,
             balance_bound=balance_bound,
             base_bound=base_bound,
+            obstacle_blocked=obstacle_blocked,
         )

@@ -131,7 +131,9 @@ def _grasp(position: np.ndarray, approach: np.ndarray, closing: np.ndarray, labe
     return Grasp(tool=tool, pregrasp=pre, label=label)
 
 
-def _side_grasps(pose: pin.SE3, height: float, viewer_xy: np.ndarray, kind: str, count: int, spread: float) -> tuple[Grasp, ...]:
+def _side_grasps(
+    pose: pin.SE3, height: float, viewer_xy: np.ndarray, kind: str, count: int, spread: float, arm: str
+) -> tuple[Grasp, ...]:
     centre = pose.translation + pose.rotation[:, 2] * height
     to_obj = centre[:2] - np.asarray(viewer_xy, dtype=float)[:2]
     base = math.atan2(to_obj[1], to_obj[0])
@@ -139,21 +141,29 @@ def _side_grasps(pose: pin.SE3, height: float, viewer_xy: np.ndarray, kind: str,
     out = []
     for off in offsets:
         a = np.array([math.cos(base + off), math.sin(base + off), 0.0])
-        out.append(_grasp(centre, a, np.cross(UP, a), f"{kind} side {math.degrees(off):+.0f} deg"))
+        # the grippers are mirror images: the left hand closes towards its left, the right to its right
+        closing = np.cross(UP, a) * (1.0 if arm == "left" else -1.0)
+        out.append(_grasp(centre, a, closing, f"{kind} side {math.degrees(off):+.0f} deg"))
     return tuple(out)
 
 
-def grasp_candidates(obj: TaskObject, viewer_xy: np.ndarray, count: int = 5) -> tuple[Grasp, ...]:
-    """Grasp candidates for `obj`, best first for a robot at `viewer_xy` (world x, y) [m]."""
+def grasp_candidates(obj: TaskObject, viewer_xy: np.ndarray, count: int = 5, arm: str = "left") -> tuple[Grasp, ...]:
+    """Grasp candidates for `obj`, best first for a robot at `viewer_xy` (world x, y) [m], for `arm`.
+
+    Side grasps of the right hand are the left hand's turned by 180 deg about the approach axis
+    (mirror-image grippers); lever and rim grasps are the same for both hands.
+    """
+    if arm not in ("left", "right"):
+        raise StanceInputError(f"unknown arm {arm!r}; expected 'left' or 'right'")
     if count < 1:
         raise StanceInputError(f"count must be >= 1, got {count}")
     viewer = np.asarray(viewer_xy, dtype=float)
     if viewer.shape[0] < 2 or not np.isfinite(viewer[:2]).all():
         raise StanceInputError("viewer_xy must hold two finite numbers")
     if isinstance(obj, Bottle):
-        return _side_grasps(obj.pose, min(0.6 * obj.height_m, obj.height_m - 0.04), viewer, "bottle", count, math.radians(60))
+        return _side_grasps(obj.pose, min(0.6 * obj.height_m, obj.height_m - 0.04), viewer, "bottle", count, math.radians(60), arm)
     if isinstance(obj, Cup):
-        return _side_grasps(obj.pose, 0.5 * obj.height_m, viewer, "cup", count, math.radians(60))
+        return _side_grasps(obj.pose, 0.5 * obj.height_m, viewer, "cup", count, math.radians(60), arm)
     if isinstance(obj, DoorHandle):
         r = obj.pose.rotation
         out = []
