@@ -31,6 +31,7 @@ from sim.sensors.health import HealthModel, HealthParams, HealthReading
 from sim.sensors.laser import LaserConfig, RollingLaser, ScanLine
 from sim.sensors.proprio import ProprioNoise, read_proprio
 from sim.world.disturbance import DISTURBANCE_KINDS, DisturbanceAck
+from sim.world.pouring import PourState, pour_target_hit, scene_rules
 from sim.world.trajectory import JointTrajectory, ReferencePlayer, validate_trajectory
 from sim.world.truth import BodyPose, Contact, GroundTruth
 
@@ -111,6 +112,7 @@ class SimWorld:
         self._next_laser_t = 0.0
         self._pushes: list[tuple[float, int, np.ndarray]] = []
         self._lifted: dict[str, tuple[float, np.ndarray, np.ndarray]] = {}
+        self._pour_rules = [(rule, PourState()) for rule in scene_rules().get(self.scene.name, ())]
         self._reset(robot_start or self.scene.robot_start)
 
     # ---- set-up -----------------------------------------------------------------------------
@@ -177,6 +179,8 @@ class SimWorld:
             mujoco.mj_step(self.model, self.data)
             self._steps += 1
             self._hold_lifted()
+            if self._pour_rules:
+                self._apply_pour_rules()
             if self.laser_on and self.data.time >= self._next_laser_t:
                 self._laser_lines.append(
                     self._laser.scan_line(self.model, self.data, self.index, self._rng)
@@ -417,6 +421,31 @@ class SimWorld:
             self.time + duration,
             f"lifted {object} by {height:.3f} m for {duration:.2f} s",
         )
+
+    def _apply_pour_rules(self) -> None:
+        """Move water from a tilted bottle into the cup below its top (sim/world/pouring.py)."""
+        d = self.data
+        for rule, state in self._pour_rules:
+            if self.time < state.next_check_s:
+                continue
+            state.next_check_s = self.time + rule.period_s
+            src, dst = self._body_id[rule.source], self._body_id[rule.target]
+            flowing, caught = pour_target_hit(rule, d.xpos[src], d.xmat[src].reshape(3, 3), d.xpos[dst],
+                                              d.xmat[dst].reshape(3, 3))
+            water = float(self.model.body_mass[src]) - rule.source_empty_kg
+            if not flowing or water <= 1e-9:
+                continue
+            moved = min(water, rule.rate_kg_s * rule.period_s)
+            self.set_mass(rule.source, float(self.model.body_mass[src]) - moved)
+            if caught:
+                self.set_mass(rule.target, float(self.model.body_mass[dst]) + moved)
+                state.poured_kg += moved
+            else:
+                state.spilled_kg += moved
+
+    def poured(self) -> dict[str, tuple[float, float]]:
+        """Water poured into the target and spilled [kg] so far, by source (tests only)."""
+        return {rule.source: (state.poured_kg, state.spilled_kg) for rule, state in self._pour_rules}
 
     def _hold_lifted(self) -> None:
         if not self._lifted:

@@ -1,0 +1,122 @@
+"""Hand targets from tracked object poses: side grasps, lifts and the two poses of pouring.
+
+Conventions are those of `domain.ik` (tool frame: the hand approaches along the tool's -z axis,
+fingers close along its y axis). Every function takes the latest tracked item positions [m] and
+hand poses (4 x 4 world transforms) and returns world 4 x 4 tool poses; nothing here stores state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from domain.execution.errors import ExecutionError
+
+UP = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class ItemGeometry:
+    """What the executor knows of an item: its radius and half height [m] (the tracked pose is
+    its centre), and the height of the grasp point above the centre [m]."""
+
+    radius_m: float
+    half_height_m: float
+    grasp_dz_m: float
+
+
+ITEMS: dict[str, ItemGeometry] = {
+    "plastic_bottle": ItemGeometry(0.03, 0.10, 0.03),
+    "cup": ItemGeometry(0.03, 0.045, 0.025),
+}
+"""The tea task's items, as the tracker models them (actors/tracker.py OBJECT_MODELS); the grasp
+heights are those of the sim's grasp test (tests/scenario/test_sim_grasp.py)."""
+
+
+def _frame(position: np.ndarray, approach: np.ndarray, closing: np.ndarray) -> np.ndarray:
+    z = -approach / np.linalg.norm(approach)
+    y = closing - z * (z @ closing)
+    y /= np.linalg.norm(y)
+    out = np.eye(4)
+    out[:3, :3] = np.column_stack([np.cross(y, z), y, z])
+    out[:3, 3] = position
+    return out
+
+
+def _check_point(value: np.ndarray, name: str, size: int = 3) -> np.ndarray:
+    v = np.asarray(value, dtype=float)
+    if v.shape[0] < size or not np.all(np.isfinite(v[:size])):
+        raise ExecutionError(f"{name} must hold {size} finite numbers, got {value!r}")
+    return v[:size]
+
+
+def side_grasp(item_center: np.ndarray, item: ItemGeometry, side: str, viewer_xy: np.ndarray,
+               tilt_rad: float = 0.4) -> np.ndarray:
+    """Tool pose grasping an upright item from the side facing the robot at `viewer_xy` [m]: the
+    approach is horizontal toward the item, tilted `tilt_rad` [rad] down, at grasp_dz_m above its
+    centre; fingers close horizontally (the right hand's frame is the left's turned half a turn
+    about the approach, as in the sim's grasp test)."""
+    if side not in ("left", "right"):
+        raise ExecutionError(f"side must be 'left' or 'right', got {side!r}")
+    if not (math.isfinite(tilt_rad) and abs(tilt_rad) < math.pi / 2):
+        raise ExecutionError(f"tilt_rad must be within (-pi/2, pi/2), got {tilt_rad}")
+    centre = _check_point(item_center, "item_center")
+    viewer = _check_point(viewer_xy, "viewer_xy", 2)
+    horizontal = centre[:2] - viewer
+    if np.linalg.norm(horizontal) < 1e-6:
+        raise ExecutionError("the item is straight above the robot: no side to grasp it from")
+    h = np.append(horizontal / np.linalg.norm(horizontal), 0.0)
+    approach = math.cos(tilt_rad) * h - math.sin(tilt_rad) * UP
+    closing = np.cross(UP, h) * (1.0 if side == "left" else -1.0)
+    return _frame(centre + UP * item.grasp_dz_m, approach, closing)
+
+
+def lifted(tool: np.ndarray, height_m: float) -> np.ndarray:
+    """The tool pose moved straight up by `height_m` [m] (negative: down)."""
+    if not math.isfinite(height_m):
+        raise ExecutionError(f"height_m must be finite, got {height_m}")
+    out = np.array(tool, dtype=float)
+    out[2, 3] += height_m
+    return out
+
+
+def translated(tool: np.ndarray, delta: np.ndarray) -> np.ndarray:
+    """The tool pose moved by `delta` [m], orientation kept."""
+    out = np.array(tool, dtype=float)
+    out[:3, 3] += _check_point(delta, "delta")
+    return out
+
+
+def hold_offset(tool: np.ndarray, item_center: np.ndarray) -> np.ndarray:
+    """The held item's centre minus the tool point [m] (world axes), for moving the item by moving the hand."""
+    return _check_point(item_center, "item_center") - np.asarray(tool, dtype=float)[:3, 3]
+
+
+@dataclass(frozen=True)
+class PourPlacement:
+    """Where the hands go before the pour: the hold hand's tool pose carrying the cup to the
+    pouring spot, the pour hand's tool pose bringing the bottle's top straight above the cup's
+    opening (upright, bottom `clearance_m` above the cup's rim), and the spout point [m] about
+    which the pour tilts."""
+
+    hold_tool: np.ndarray
+    pour_tool: np.ndarray
+    spout: np.ndarray
+
+
+def pour_poses(hold_tool: np.ndarray, cup_center: np.ndarray, cup: ItemGeometry, pour_tool: np.ndarray,
+               bottle_center: np.ndarray, bottle: ItemGeometry, spot: np.ndarray,
+               clearance_m: float = 0.02) -> PourPlacement:
+    """The pouring placement from the latest hand poses and tracked item centres: the cup's centre
+    goes to `spot` [m]; the bottle, upright, goes above it with its bottom `clearance_m` [m] above
+    the cup's rim, so that tilting it about its top keeps the top over the opening."""
+    spot = _check_point(spot, "spot")
+    if not (math.isfinite(clearance_m) and clearance_m >= 0):
+        raise ExecutionError(f"clearance_m must be >= 0 m, got {clearance_m}")
+    hold = translated(hold_tool, spot - _check_point(cup_center, "cup_center"))
+    rim = spot + UP * cup.half_height_m
+    bottle_target = rim + UP * (clearance_m + bottle.half_height_m)
+    pour = translated(pour_tool, bottle_target - _check_point(bottle_center, "bottle_center"))
+    return PourPlacement(hold, pour, bottle_target + UP * bottle.half_height_m)
