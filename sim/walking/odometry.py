@@ -2,7 +2,9 @@
 
 The loaded foot is an anchor that does not move on the ground; the base pose follows from the
 anchor through the leg's forward kinematics, with roll and pitch taken from the IMU (gravity is
-observable) and yaw from the anchored foot (the gyro's yaw would drift freely). When the load
+observable) and the heading from the IMU relative to its value at the start (it sees a support
+foot twisting on the floor; a real gyro's heading drifts slowly), or with imu_yaw=False from the
+anchored foot. When the load
 moves to the other foot (with hysteresis) that foot is re-anchored where kinematics puts it,
 so kinematic errors, joint compliance, slip and tilted landings accumulate as a real robot's do.
 """
@@ -41,13 +43,16 @@ class LegOdometry:
     base_link with its axes; TALOS' own imu_link on the torso works too).
     """
 
-    def __init__(self, robot: RobotModel, imu_frame: str = talos.BASE_FRAME) -> None:
+    def __init__(self, robot: RobotModel, imu_frame: str = talos.BASE_FRAME, imu_yaw: bool = True) -> None:
         self.robot = robot
         self.model = robot.model
         self.data = robot.model.createData()
         self.actuated_q = np.array([robot.q_index(j) for j in talos.ACTUATED_JOINTS])
         self.sole_ids = {s: robot.frame_id(talos.SOLE_FRAMES[s]) for s in ("left", "right")}
         self.imu_id = robot.frame_id(imu_frame)
+        self.imu_yaw = imu_yaw
+        self._yaw0 = 0.0
+        self._imu_yaw0 = 0.0
         self.com = np.zeros(3)
         self.q = robot.neutral()
         self.anchor_side = "left"
@@ -79,6 +84,8 @@ class LegOdometry:
         self._kinematics(actuated)
         tilt, _ = tilt_and_yaw(self.base_rotation_from_imu(imu_orientation))
         x, y, yaw = base_xy_yaw
+        _, self._imu_yaw0 = tilt_and_yaw(self.base_rotation_from_imu(imu_orientation))
+        self._yaw0 = yaw
         self.base_rotation = rotation_rpy(0.0, 0.0, yaw) @ tilt
         soles = {s: self.base_rotation @ m.translation for s, m in self.base_sole.items()}
         z = ground_z - min(float(p[2]) for p in soles.values())
@@ -98,10 +105,14 @@ class LegOdometry:
             self.anchor = self.sole_pose(other)
             self.anchor_side = other
             self.switches += 1
-        tilt, _ = tilt_and_yaw(self.base_rotation_from_imu(imu_orientation))
+        tilt, imu_yaw = tilt_and_yaw(self.base_rotation_from_imu(imu_orientation))
         foot = self.base_sole[self.anchor_side]
-        # yaw of the base from the anchored foot: R_anchor = R_base @ R_base_sole
-        _, yaw = tilt_and_yaw(self.anchor[1] @ foot.rotation.T)
+        if self.imu_yaw:
+            # heading from the IMU relative to its start (sees a support foot twisting on the floor)
+            yaw = self._yaw0 + math.remainder(imu_yaw - self._imu_yaw0, 2 * math.pi)
+        else:
+            # yaw of the base from the anchored foot: R_anchor = R_base @ R_base_sole
+            _, yaw = tilt_and_yaw(self.anchor[1] @ foot.rotation.T)
         self.base_rotation = rotation_rpy(0.0, 0.0, yaw) @ tilt
         self.base_position = self.anchor[0] - self.base_rotation @ foot.translation
         self.com = self.base_position + self.base_rotation @ self.com_base
