@@ -1,6 +1,7 @@
 """Whole-body IK for TALOS: hand pose with feet fixed, CoM over the support polygon, joint limits, self-collision."""
 
 from domain.ik.api import actuated_positions, frame_pose, solve_reach, solve_trajectory
+from domain.ik.environment import BoxObstacle
 from domain.ik.errors import IkError, IkInputError
 from domain.ik.ik_model import ARMS, TOOL_OFFSET_M, IkModel, load_ik_model, tool_frame
 from domain.ik.params import IkParams
@@ -13,6 +14,7 @@ __all__ = [
     "ARMS",
     "TOOL_OFFSET_M",
     "ArcPath",
+    "BoxObstacle",
     "EndEffectorPath",
     "IkError",
     "IkInputError",

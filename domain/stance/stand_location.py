@@ -15,7 +15,8 @@ are rejected before any IK (cheap pre-filter). The answer is a StandPose, the go
 footstep planner.
 The environment enters only as keep-out footprints on the ground (`StanceSearch.obstacles`,
 e.g. the table or the door leaf): a stand pose closer than `robot_radius_m` to one is rejected
-before any IK. The IK itself checks self-collision only.
+before any IK — and as boxes (`StanceSearch.boxes`, e.g. the table top) that the IK keeps every
+link off, along the whole approach.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from domain.ik import (
+    BoxObstacle,
     EndEffectorPath,
     IkParams,
     IkResult,
@@ -85,6 +87,7 @@ class StanceSearch:
     check_approach: bool = True
     approach_m: float = 0.10
     obstacles: tuple[Footprint, ...] = ()
+    boxes: tuple[BoxObstacle, ...] = ()
     robot_radius_m: float = 0.2
     ik: IkParams = field(default_factory=lambda: IkParams(n_collision=30, n_max=40, time_limit_s=0.2))
 
@@ -203,7 +206,9 @@ def plan_stand_location(
             continue
         q0 = standing_configuration(stand, ground_z)
         if path is not None:
-            traj = solve_trajectory(TrajectoryProblem(arm, path, q0), replace(search.ik, n_traj=search.path_waypoints))
+            traj = solve_trajectory(
+                TrajectoryProblem(arm, path, q0, obstacles=search.boxes), replace(search.ik, n_traj=search.path_waypoints)
+            )
             if traj.feasible:
                 score, d, j, c = _score(traj.waypoints, stand, current, search)
                 candidates.append(StanceCandidate(stand, score, 0, True, d, j, c, ""))
@@ -216,11 +221,12 @@ def plan_stand_location(
             if search.check_approach:
                 approach = reach_path(frame_pose(q0, arm), grasp, search.approach_m)
                 traj = solve_trajectory(
-                    TrajectoryProblem(arm, approach, q0), replace(search.ik, n_traj=search.path_waypoints)
+                    TrajectoryProblem(arm, approach, q0, obstacles=search.boxes),
+                    replace(search.ik, n_traj=search.path_waypoints),
                 )
                 results, ok, why = traj.waypoints, traj.feasible, traj.message
             else:
-                r = solve_reach(ReachProblem(arm, grasp, q0), search.ik)
+                r = solve_reach(ReachProblem(arm, grasp, q0, obstacles=search.boxes), search.ik)
                 results, ok, why = (r,), r.feasible, r.message
             if not ok:
                 last_reason = why

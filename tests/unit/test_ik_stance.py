@@ -198,3 +198,21 @@ def test_stand_location_keeps_off_the_table() -> None:
     assert plan.feasible
     assert table.distance(plan.stand.x, plan.stand.y) >= search.robot_radius_m
     assert any(c.reason == "stand pose overlaps an obstacle" for c in plan.candidates)
+
+
+def test_stand_location_with_the_table_as_a_box_keeps_the_approach_off_it() -> None:
+    from domain.ik import BoxObstacle, TrajectoryProblem, frame_pose, reach_path, solve_trajectory
+
+    table = Footprint(0.72, 0.0, 0.30, 0.55)
+    top = BoxObstacle(pin.SE3(np.eye(3), np.array([0.72, 0.0, 0.70])), (0.30, 0.55, 0.02), "table")
+    bottle = Bottle(pin.SE3(np.eye(3), np.array([0.5, 0.22, 0.72])), radius_m=0.03, height_m=0.2)
+    grasps = grasp_candidates(bottle, np.zeros(2), arm="left")
+    search = StanceSearch(obstacles=(table,), boxes=(top,), bearings=3)
+    plan = plan_stand_location("left", [g.tool for g in grasps], np.zeros(2), search=search)
+    assert plan.feasible
+    q0 = standing_configuration(plan.stand)
+    approach = reach_path(frame_pose(q0, "left"), grasps[plan.best.grasp_index].tool, search.approach_m)
+    params = IkParams(n_traj=search.path_waypoints)
+    r = solve_trajectory(TrajectoryProblem("left", approach, q0, obstacles=(top,)), params)
+    assert r.feasible
+    assert min(w.min_obstacle_distance_m for w in r.waypoints) >= params.margin_m
