@@ -106,11 +106,31 @@ def cable() -> None:
          z_error_on_cable_m=[round(float(s.position_error_m[2]), 4) for s in landed if abs(s.planned_position[0] - 0.6) < 0.01])
 
 
+def tick_cost() -> None:
+    """Controller compute per tick, side by side: CoM fixed-point iterations of the whole-body IK."""
+    from sim.walking.scenarios import attach, make_world, run_until_standing
+
+    for iterations in (1, 2, 3):
+        world = make_world("flat", seed=0)
+        ctrl = attach(world)
+        ctrl.ik.iterations = iterations
+        world.run(0.5)
+        ctrl.walk(patterns.straight(1.0))
+        samples: list[float] = []
+        fell, _ = run_until_standing(world, ctrl, 12.0, step_s=0.002,
+                                     on_tick=lambda w, c, s=samples: s.append(c.timing.total))
+        t = np.array(samples)
+        emit(bench="walking_tick", ik_iterations=iterations, fell=fell, ticks=len(t),
+             tick_ms_p50=float(np.percentile(t, 50) * 1e3), tick_ms_p99=float(np.percentile(t, 99) * 1e3),
+             tick_ms_max=float(t.max() * 1e3), control_period_ms=world.control_period * 1e3)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--quick", action="store_true", help="skip the speed and push sweeps")
     args = ap.parse_args()
+    tick_cost()
     for name in SCENARIOS:
         terrain = name in TERRAIN
         sweep(name, max(1, args.seeds // 2) if terrain else args.seeds, TERRAIN_PARAMS if terrain else WalkingParams())
