@@ -108,6 +108,7 @@ class WalkingController:
         self._damping = FootDamping(self.params.foot_damping_gain, self.params.foot_damping_time_s)
         self._err_prev: np.ndarray | None = None
         self._err_rate = np.zeros(2)
+        self._switches_seen = 0
         self._last_t: float | None = None
         self._walk_steps: dict[int, list[Footstep]] = {}
         self._conform: dict[str, tuple[np.ndarray, float, float]] = {}
@@ -359,6 +360,9 @@ class WalkingController:
         measured = self.odom.com[:2] - self.odom.anchor[0][:2]
         planned = self.com_reference[:2] - feet[side][0][:2]
         err = measured - planned
+        if self.odom.switches != self._switches_seen:  # new anchor: the error steps, no rate
+            self._switches_seen = self.odom.switches
+            self._err_prev = err
         if self._err_prev is not None:
             raw = (err - self._err_prev) / dt
             a = dt / (dt + 0.02)
