@@ -348,6 +348,7 @@ def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None)
     cons = _constraints(s, q_red, params)
     deadline = started + params.time_limit_s
     results: list[IkResult] = []
+    clearances: list[float] = []
     reason: Infeasibility | None = None
     message = ""
     for k, target in enumerate(targets):
@@ -357,7 +358,18 @@ def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None)
         if not res.feasible:
             reason, message = res.reason, f"waypoint {k} of {len(targets)}: {res.message}"
             break
-        q_red = s.ik.reduce(res.q)
+        q_next = s.ik.reduce(res.q)
+        if params.segment_checks > 0:
+            clearance, kind = _segment_clearance(s, q_red, q_next, params, env)
+            clearances.append(clearance)
+            if clearance < 0.0:
+                reason = kind
+                message = (
+                    f"the joint-space motion into waypoint {k} of {len(targets)} passes "
+                    f"{-clearance * 1e3:.1f} mm into {'an obstacle' if kind is Infeasibility.OBSTACLE_COLLISION else 'the body'}"
+                )
+                break
+        q_red = q_next
     return TrajectoryResult(
         feasible=reason is None,
         reason=reason,
@@ -366,7 +378,27 @@ def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None)
         waypoints=tuple(results),
         q_trajectory=np.array([r.q for r in results if r.feasible]).reshape(-1, s.ik.full.nq),
         compute_time_s=time.perf_counter() - started,
+        segment_clearance_m=tuple(clearances),
     )
+
+
+def _segment_clearance(
+    s: WholeBodySolver, q_a: np.ndarray, q_b: np.ndarray, params: IkParams, env: Environment | None
+) -> tuple[float, Infeasibility]:
+    """Smallest distance (considered pairs and obstacles) at `segment_checks` configurations
+    interpolated in joint space strictly between two waypoints [m], and which kind it was."""
+    best, kind = math.inf, Infeasibility.SELF_COLLISION
+    m = params.segment_checks
+    for i in range(1, m + 1):
+        q = pin.interpolate(s.model, q_a, q_b, i / (m + 1))
+        distances = s.update(q, with_distances=True, placements=bool(env))
+        if distances.size and float(distances.min()) < best:
+            best, kind = float(distances.min()), Infeasibility.SELF_COLLISION
+        if env:
+            _, d_env, _ = env.hits(s.gdata.oMg, params.influence_m)
+            if d_env < best:
+                best, kind = d_env, Infeasibility.OBSTACLE_COLLISION
+    return best, kind
 
 
 def frame_pose(q_full: np.ndarray, arm: str, frame: str = "tool") -> pin.SE3:

@@ -40,6 +40,8 @@ class IkParams:
     fallback_leg_weight: when a waypoint fails with the legs at leg_weight (balance, unreachable,
         blocked), it is solved again from the same start with this lighter leg weight (None: no
         retry); more sway, more reach [-].
+    segment_checks: configurations checked for collision strictly between consecutive waypoints
+        of a trajectory (joint-space interpolation; 0: none) [-].
     move_other_arm: let the arm that does not carry the task move too (for balance); off by
         default, which keeps the other arm still and the motion predictable.
     """
@@ -65,6 +67,7 @@ class IkParams:
     torso_weight: float = 3.0
     fallback_leg_weight: float | None = None
     max_base_shift_m: float | None = 0.02
+    segment_checks: int = 3
     move_other_arm: bool = False
 
     def __post_init__(self) -> None:
@@ -72,6 +75,8 @@ class IkParams:
             raise IkInputError(f"IkParams.n_collision must be >= 0, got {self.n_collision}")
         if self.n_traj < 2:
             raise IkInputError(f"IkParams.n_traj must be >= 2 (both path ends), got {self.n_traj}")
+        if not 0 <= self.segment_checks <= 100:
+            raise IkInputError(f"IkParams.segment_checks must be in [0, 100], got {self.segment_checks}")
         if not 1 <= self.n_max <= 10_000:
             raise IkInputError(f"IkParams.n_max must be in [1, 10000], got {self.n_max}")
         positive = {

@@ -64,6 +64,10 @@ class TrajectoryResult:
     targets: the waypoint poses as (N, 4, 4) homogeneous matrices [m].
     waypoints: per-waypoint results; stops at the first infeasible waypoint.
     q_trajectory: (n_solved, nq) full configurations of the waypoints solved so far [m, rad].
+    segment_clearance_m: per solved waypoint, the smallest distance (considered pairs and
+        obstacles) at `segment_checks` joint-space interpolations between the previous
+        configuration (q_init for the first) and it [m]; a negative one (penetration) makes the
+        trajectory infeasible. Coarser N_traj means larger unchecked gaps (thesis 7.2.1).
     """
 
     feasible: bool
@@ -73,6 +77,7 @@ class TrajectoryResult:
     waypoints: tuple[IkResult, ...]
     q_trajectory: np.ndarray
     compute_time_s: float
+    segment_clearance_m: tuple[float, ...] = ()
 
     @property
     def iterations(self) -> int:

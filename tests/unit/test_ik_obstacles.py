@@ -12,6 +12,7 @@ from domain.ik import (
     IkInputError,
     IkParams,
     Infeasibility,
+    LinePath,
     ReachProblem,
     TrajectoryProblem,
     frame_pose,
@@ -131,3 +132,27 @@ def test_bad_obstacles() -> None:
     q0 = standing_q()
     r = solve_reach(ReachProblem("left", frame_pose(q0, "left"), q0, obstacles=("table",)))  # type: ignore[arg-type]
     assert r.reason is Infeasibility.INVALID_INPUT and "BoxObstacle" in r.message
+
+
+def test_motion_between_waypoints_is_checked() -> None:
+    """Two waypoints, both clear of a small slab, but the joint-space motion between them goes through it."""
+    q0 = standing_q()
+    start = frame_pose(q0, "left")
+    slab = BoxObstacle(pin.SE3(np.eye(3), start.translation + np.array([0.075, 0.0, 0.1])), (0.05, 0.05, 0.01), "slab")
+    goal = pin.SE3(start.rotation, start.translation + np.array([0.15, 0.0, 0.2]))
+    problem = TrajectoryProblem("left", LinePath(start, goal), q0, obstacles=(slab,))
+    unchecked = solve_trajectory(problem, IkParams(n_traj=2, segment_checks=0))
+    assert unchecked.feasible and unchecked.segment_clearance_m == ()
+    checked = solve_trajectory(problem, IkParams(n_traj=2, segment_checks=3))
+    assert not checked.feasible and checked.reason is Infeasibility.OBSTACLE_COLLISION
+    assert "into waypoint 1" in checked.message
+    assert all(w.feasible for w in checked.waypoints)  # the waypoints themselves are clear
+    assert checked.segment_clearance_m[-1] < 0
+
+
+def test_segment_clearance_is_reported_per_waypoint() -> None:
+    q0 = standing_q()
+    grasp = pin.SE3(SIDE_GRASP, np.array([0.45, 0.2, 0.80]))
+    r = solve_trajectory(TrajectoryProblem("left", reach_path(frame_pose(q0, "left"), grasp), q0, obstacles=(table(),)), IkParams(n_traj=8))
+    assert r.feasible and len(r.segment_clearance_m) == 8
+    assert all(c >= 0 for c in r.segment_clearance_m)
