@@ -24,10 +24,9 @@ from domain.footstep import (
     FootstepError,
     LocalPerceiver,
     PlannerParams,
-    PlanRequest,
-    PlanResult,
     plan,
 )
+from domain.footstep.adapter import plan_to_message, request_from_message
 from domain.heightmap import HeightmapParams, update
 from domain.messages import (
     ErrorReply,
@@ -35,7 +34,6 @@ from domain.messages import (
     FootstepPlanRequest,
     PointCloud,
     PoseStamped,
-    StepTarget,
 )
 
 PLAN_SERVICE = K.RPC.format(service="footstep/plan")
@@ -53,14 +51,6 @@ def ground_frame(odometry: PoseStamped | None) -> np.ndarray:
     t[:2, :2] = [[c, -s], [s, c]]
     t[:2, 3] = odometry.pose.position[:2]
     return t
-
-
-def to_frame(inverse: np.ndarray, pose: np.ndarray) -> list[float]:
-    """A planar pose (x, y, theta) moved by a 4 x 4 transform."""
-    x, y, theta = (float(v) for v in pose)
-    p = inverse @ np.array([x, y, 0.0, 1.0])
-    yaw = math.atan2(inverse[1, 0], inverse[0, 0])
-    return [float(p[0]), float(p[1]), theta + yaw]
 
 
 class FootstepActor(Actor):
@@ -124,28 +114,19 @@ class FootstepActor(Actor):
         if self.perceiver is None:
             return self._answer("no_plan", "no map yet: no cloud received on "
                                 f"{K.PERCEPT_CLOUD.format(sensor=self.params['cloud'])}", None)
-        inverse = np.linalg.inv(self.model_frame)
-        fields = {
-            "start_left": to_frame(inverse, request.start_left),
-            "start_right": to_frame(inverse, request.start_right),
-            "goal": to_frame(inverse, request.goal),
-            "params": {**request.params, "time_budget": float(request.time_budget_s)},
-        }
+        world_to_map = np.linalg.inv(self.model_frame)
         try:
-            plan_request = PlanRequest.from_dict(fields, self.planner_params)
+            plan_request = request_from_message(request, self.planner_params, world_to_map)
         except FootstepError as exc:
             return ErrorReply(stamp=wall_stamp(), code="bad_request", message=str(exc), service=PLAN_SERVICE)
         result = await self.run_blocking(plan, plan_request, self.perceiver)
-        return self._answer(result.status.value, result.reason, result)
+        return self._publish(plan_to_message(result, wall_stamp(), world_to_map))
 
-    def _answer(self, status: str, reason: str, result: PlanResult | None) -> FootstepPlan:
-        steps: tuple[StepTarget, ...] = ()
-        stats: dict[str, float] = {}
-        if result is not None:
-            steps = tuple(StepTarget(side=s.side.name.lower(), pose=self.model_frame @ s.pose) for s in result.steps)
-            stats = {k: float(v) for k, v in result.as_dict()["stats"].items()}  # type: ignore[union-attr]
-        answer = FootstepPlan(stamp=wall_stamp(), status=status, reason=reason, steps=steps, stats=stats)
-        self.counters[f"plans_{status}"] += 1
+    def _answer(self, status: str, reason: str, result: None) -> FootstepPlan:
+        return self._publish(FootstepPlan(stamp=wall_stamp(), status=status, reason=reason, steps=()))
+
+    def _publish(self, answer: FootstepPlan) -> FootstepPlan:
+        self.counters[f"plans_{answer.status}"] += 1
         self._last.put(answer)
         return answer
 
