@@ -233,6 +233,8 @@ class WalkingController:
         self.zmp_measured, _ = measured_zmp(forces, feet)
         com_cmd = com + self._dcm_correction(t, feet, dt_tick)
         feet_cmd = self._foot_damping(t, feet, forces, dt_tick)
+        if p.ankle_attitude_gain > 0.0:
+            feet_cmd = self._ankle_attitude(feet_cmd, forces)
         yaw = _mean_yaw(feet["left"][1], feet["right"][1])
         base_rot = rotation_rpy(0.0, 0.0, yaw)
         if p.attitude_gain > 0.0:
@@ -445,6 +447,24 @@ class WalkingController:
                     continue
             pos, rot = feet[side]
             out[side] = (pos + np.array([0.0, 0.0, w * dz]), rot @ rotation_exp(w * rotation_log(r_err)))
+        return out
+
+    def _ankle_attitude(self, feet: dict, forces: dict[str, FootForce]) -> dict:
+        """Ankle strategy: a loaded foot is commanded tilted by the body's measured tilt (IMU)
+        times the gain, which turns the body back upright over it (and lets a sole resting on a
+        cable settle on cable and heel/toe while the body stays upright)."""
+        tilt = rotation_rpy(0.0, 0.0, -self.odom.yaw) @ self.odom.base_rotation
+        w = rotation_log(tilt)
+        w[2] = 0.0
+        dead = self.params.ankle_attitude_deadband_rad
+        w = np.sign(w) * np.clip(np.abs(w) - dead, 0.0, 0.15)
+        total = sum(f.load for f in forces.values())
+        out = {}
+        for side, (pos, rot) in feet.items():
+            share = forces[side].load / total if total > LOAD_MIN_N else 0.0
+            k = self.params.ankle_attitude_gain * min(1.0, max(0.0, (share - 0.2) / 0.6))
+            yaw = rotation_rpy(0.0, 0.0, self.odom.yaw)
+            out[side] = (pos, yaw @ rotation_exp(k * w) @ yaw.T @ rot)
         return out
 
     def _upper_body(self, t: float) -> np.ndarray:

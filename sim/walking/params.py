@@ -27,7 +27,9 @@ class WalkingParams:
     foot's target moves to where odometry found it, and the next swing of that foot lands on the
     planned pose again, so landing errors do not accumulate (the heading fully, the position
     scaled by landing_correction_gain [-]); tilt_accept_rad [rad]: (experimental, off by default) a sole landing more
-    tilted than this against the plan (a cable, a bump) is held as it lies until it swings again.
+    tilted than this against the plan (a cable, a bump) is held as it lies until it swings again;
+    ankle_attitude_gain [-]: loaded feet are commanded tilted by this times the IMU's body tilt
+    (ankle strategy), beyond a dead band of ankle_attitude_deadband_rad [rad].
     """
 
     step_duration_s: float = 0.9
@@ -52,6 +54,8 @@ class WalkingParams:
     landing_correction: bool = True
     landing_correction_gain: float = 1.0
     tilt_accept_rad: float = 1.0
+    ankle_attitude_gain: float = 0.0
+    ankle_attitude_deadband_rad: float = 0.01
 
     def __post_init__(self) -> None:
         if not 0.3 <= self.step_duration_s <= 10.0:
