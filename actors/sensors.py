@@ -92,23 +92,23 @@ class SensorsActor(Actor):
             self.counters["clouds_without_pose"] += 1
             return
         self.last_camera = now
-        world_points = await self.run_blocking(self._place_camera, cloud, base, self.joints)
+        world_points, origin = await self.run_blocking(self._place_camera, cloud, base, self.joints)
         colors = np.asarray(cloud.colors)
         size = float(self.params["camera_voxel_m"])
         if size > 0:
             p, c = voxel_downsample(world_points, colors, size)
             world_points, colors = p.astype(np.float32), np.clip(c, 0, 255).astype(np.uint8)
         self._camera.put(PointCloud(stamp=cloud.stamp, frame="world", sensor="head_camera", points=world_points,
-                                    colors=colors))
+                                    colors=colors, origin=origin))
 
-    def _place_camera(self, cloud: PointCloud, base: np.ndarray, joints: JointState) -> np.ndarray:
+    def _place_camera(self, cloud: PointCloud, base: np.ndarray, joints: JointState) -> tuple[np.ndarray, np.ndarray]:
         import pinocchio as pin
 
         q = configuration(self.robot, joints.names, joints.position, np.zeros(3), np.array([0, 0, 0, 1.0]))
         data = self.robot.model.createData()
         pin.framesForwardKinematics(self.robot.model, data, q)
-        camera_in_base = data.oMf[self.robot.frame_id(CAMERA_FRAME)].homogeneous
-        return transform(cloud.points, base @ camera_in_base)
+        camera_in_world = base @ data.oMf[self.robot.frame_id(CAMERA_FRAME)].homogeneous
+        return transform(cloud.points, camera_in_world), camera_in_world[:3, 3].copy()
 
 
 if __name__ == "__main__":

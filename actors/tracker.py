@@ -120,7 +120,8 @@ class TrackerActor(Actor):
                     await self.run_blocking(self._first_view, track, xyz, rgb)
                     if track.tracker is None:
                         continue
-                estimate = await self.run_blocking(track.tracker.update, xyz, rgb, cloud.stamp.robot_time_s, "world")
+                estimate = await self.run_blocking(track.tracker.update, xyz, rgb, cloud.stamp.robot_time_s, "world",
+                                                   cloud.origin)  # the camera: hidden faces left out
             except DomainError as exc:
                 self.counters["track_errors"] += 1
                 self.log.warning("track_failed", object=track.name, error=str(exc))

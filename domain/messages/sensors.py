@@ -77,13 +77,16 @@ class Wrench:
 @message("PointCloud")
 @dataclass(frozen=True)
 class PointCloud:
-    """Points [m] (N, 3) float32 in `frame` with colours (N, 3) uint8 RGB, from one `sensor`."""
+    """Points [m] (N, 3) float32 in `frame` with colours (N, 3) uint8 RGB, from one `sensor`;
+    `origin` [m] (3,) is where the sensor was, in `frame` (None: unknown or many places, e.g. an
+    accumulated laser sweep)."""
 
     stamp: Stamp
     frame: str
     sensor: str
     points: np.ndarray
     colors: np.ndarray
+    origin: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         points = frozen_array(self.points, np.float32, (None, 3), "PointCloud.points")
@@ -93,3 +96,5 @@ class PointCloud:
             raise InvalidValue("PointCloud.frame must name a frame")
         object.__setattr__(self, "points", points)
         object.__setattr__(self, "colors", colors)
+        if self.origin is not None:
+            object.__setattr__(self, "origin", frozen_array(self.origin, np.float64, (3,), "PointCloud.origin"))

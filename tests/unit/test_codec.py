@@ -89,7 +89,7 @@ def clouds(draw: st.DrawFn) -> PointCloud:
     n = draw(st.integers(0, 50))
     points = draw(hnp.arrays(np.float32, (n, 3), elements=st.floats(-100, 100, width=32)))
     colors = draw(hnp.arrays(np.uint8, (n, 3)))
-    return PointCloud(draw(stamps), draw(names), draw(names), points, colors)
+    return PointCloud(draw(stamps), draw(names), draw(names), points, colors, draw(st.one_of(st.none(), vec(3))))
 
 
 poses = st.builds(Pose, position=vec(3), orientation=unit_quaternions())
