@@ -1,8 +1,10 @@
-"""`make demo`: start the default system under the supervisor, give it a goal, show what each actor did.
+"""`make demo`: start a system under the supervisor, give it a goal, show what each actor did.
 
-Until the tea-task scenario exists, the default system is the clock and echo actors; the demo
-publishes the goal "(poured cup)", prints every task status it sees, calls the echo service, and
-prints the supervisor's table of actors with their message counters before stopping everything.
+The default system is the clock and echo actors; the demo publishes the goal "(poured cup)",
+prints every task status it sees, calls the echo service if there is one, records every action's
+perception/planning/execution times from exec/status into a timeline (JSON and PNG under
+out/demo/), and prints the supervisor's table of actors with their counters before stopping.
+`--system deploy/systems/tea.toml --seconds 300` runs the tea task with the simulated robot.
 """
 
 from __future__ import annotations
@@ -19,10 +21,12 @@ from bus import keys as K
 from bus.config import BusConfig
 from bus.errors import BusError, RequestError
 from bus.session import Bus, wall_stamp
+from deploy.png import write_png
 from deploy.render import status_table, to_plain
 from deploy.supervisor import STATUS_SERVICE, Supervisor
 from deploy.system import load_system
 from domain.messages import (
+    ActionStatus,
     EchoReply,
     EchoRequest,
     Goal,
@@ -30,6 +34,7 @@ from domain.messages import (
     SupervisorStatus,
     TaskStatus,
 )
+from domain.report.timeline import ActionTiming, render, totals
 
 
 async def wait_until_all_alive(bus: Bus, timeout_s: float) -> SupervisorStatus:
@@ -60,13 +65,17 @@ async def demo(system_path: str | None, goal_text: str, seconds: float, log_dir:
             print(f"== system {system.name!r}: starting {[a.name for a in system.actors]}", flush=True)
             await wait_until_all_alive(bus, 20.0)
             statuses = bus.subscribe(K.TASK_STATUS)
+            actions = bus.subscribe(K.EXEC_STATUS, capacity=1024)
             await asyncio.sleep(0.2)
             goal = Goal(stamp=wall_stamp(), goal_id="demo-1", pddl=goal_text)
+            started = time.time()
             bus.put(K.TASK_GOAL, goal)
             print(f"== published goal {goal.pddl!r} on {bus.keys.key(K.TASK_GOAL)}", flush=True)
-            reply = await bus.request(K.RPC.format(service="echo"), EchoRequest(stamp=wall_stamp(), text="hello"),
-                                      expected=EchoReply)
-            print(f"== rpc/echo answered {reply.text!r} (served {reply.served})", flush=True)
+            if any(a.module == "actors.echo" for a in system.actors):
+                reply = await bus.request(K.RPC.format(service="echo"), EchoRequest(stamp=wall_stamp(), text="hello"),
+                                          expected=EchoReply)
+                print(f"== rpc/echo answered {reply.text!r} (served {reply.served})", flush=True)
+            timeline = asyncio.create_task(_record_actions(actions, started))
             end = time.monotonic() + seconds
             while time.monotonic() < end:
                 try:
@@ -75,6 +84,11 @@ async def demo(system_path: str | None, goal_text: str, seconds: float, log_dir:
                     break
                 status = received.decode(TaskStatus)
                 print("== task status:", json.dumps(to_plain(status)), flush=True)
+                if status.goal_id == goal.goal_id and status.final:
+                    break
+            timeline.cancel()
+            timings = await _finished(timeline)
+            _save_timeline(timings, log_dir.parent)
             await asyncio.sleep(1.2)  # one more health period so the counters are current
             final = await bus.request(STATUS_SERVICE, StatusRequest(stamp=wall_stamp()), expected=SupervisorStatus)
             print("== what each actor did:")
@@ -85,6 +99,43 @@ async def demo(system_path: str | None, goal_text: str, seconds: float, log_dir:
         await running
     print("== stopped cleanly")
     return 0
+
+
+async def _record_actions(sub, started: float) -> list[ActionTiming]:  # type: ignore[no-untyped-def]
+    """ActionTiming of every action that ended, from the executor's statuses on exec/status."""
+    timings: list[ActionTiming] = []
+    first_seen: dict[int, float] = {}
+    try:
+        async for received in sub:
+            status = received.decode(ActionStatus)
+            first_seen.setdefault(status.seq, status.stamp.wall_time_s)
+            if status.state in ("succeeded", "failed", "stopped"):
+                timings.append(ActionTiming(
+                    action=status.name, start_s=max(0.0, first_seen[status.seq] - started),
+                    perception_s=status.t_perception_s, planning_s=status.t_planning_s,
+                    execution_s=status.t_execution_s, outcome=status.state))
+    except asyncio.CancelledError:
+        pass
+    return timings
+
+
+async def _finished(task: asyncio.Task[list[ActionTiming]]) -> list[ActionTiming]:
+    try:
+        return await task
+    except asyncio.CancelledError:
+        return []
+
+
+def _save_timeline(timings: list[ActionTiming], out_dir: Path) -> None:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    record = {"actions": [vars(t) for t in timings], "totals_s": totals(timings)}
+    (out_dir / "timeline.json").write_text(json.dumps(record, indent=2))
+    write_png(out_dir / "timeline.png", render(timings))
+    print(f"== P/M/E timeline of {len(timings)} action(s): {json.dumps(record['totals_s'])}")
+    for t in timings:
+        print(f"   {t.action:<14} start {t.start_s:7.2f} s  P {t.perception_s:6.2f}  M {t.planning_s:6.2f}  "
+              f"E {t.execution_s:6.2f}  {t.outcome}")
+    print(f"== saved {out_dir / 'timeline.json'} and {out_dir / 'timeline.png'}", flush=True)
 
 
 def main() -> None:
