@@ -355,7 +355,11 @@ class SimWorld:
         scale = mass_kg / self.model.body_mass[b]
         self.model.body_mass[b] = mass_kg
         self.model.body_inertia[b] *= scale
+        # mj_setConst evaluates the model at qpos0 in `data`: keep the state around it
+        qpos, qvel, act = self.data.qpos.copy(), self.data.qvel.copy(), self.data.act.copy()
         mujoco.mj_setConst(self.model, self.data)
+        self.data.qpos[:], self.data.qvel[:], self.data.act[:] = qpos, qvel, act
+        mujoco.mj_forward(self.model, self.data)
 
     def mass(self, name: str) -> float:
         """A movable object's mass now [kg]."""

@@ -75,3 +75,14 @@ def test_rule_geometry_top_over_the_opening_and_above_the_rim() -> None:
     rot = Rotation.from_rotvec([1.2, 0.0, 0.0]).as_matrix()
     centre = cup + [0, 0, 0.2] - rot[:, 2] * 0.1
     assert pour_target_hit(rule, centre, rot, cup, Rotation.from_rotvec([1.5, 0, 0]).as_matrix()) == (True, False)
+
+
+def test_changing_a_mass_leaves_the_world_where_it_is() -> None:
+    """set_mass used to leave the state at qpos0 (mj_setConst evaluates there): the robot jumped."""
+    world = SimWorld("table", seed=0)
+    world.run(0.3)
+    qpos, qvel = world.data.qpos.copy(), world.data.qvel.copy()
+    world.set_mass("cup", 0.2)
+    assert np.array_equal(world.data.qpos, qpos) and np.array_equal(world.data.qvel, qvel)
+    world.run(0.5)
+    assert not world.truth().fallen and world.mass("cup") == pytest.approx(0.2)
