@@ -25,8 +25,8 @@ class PhaseEvent:
 @dataclass(frozen=True)
 class LandedStep:
     """A footstep after landing: planned and actual sole poses in the odometry frame (position
-    [m] (3,), rotation (3, 3)); actual from encoders + IMU (kinematics) once the foot carries
-    load (force sensing): normal_error_rad = acos(n_actual . n_planned) (thesis eq. 6.4),
+    [m] (3,) of the sole's contact surface, as footsteps name it; rotation (3, 3)); actual from
+    encoders + IMU (kinematics) once the foot carries load (force sensing): normal_error_rad = acos(n_actual . n_planned) (thesis eq. 6.4),
     load_n [N] the foot's vertical load and cop [m] (2,) its centre of pressure in the sole frame."""
 
     time_s: float
