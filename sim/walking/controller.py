@@ -115,6 +115,7 @@ class WalkingController:
         self._plan_map: tuple[float, np.ndarray] = (0.0, np.zeros(2))
         self._q_prev: np.ndarray | None = None
         self._leg_idx = np.array([_J[j] for s in ("left", "right") for j in talos.LEG_JOINTS[s]])
+        self._upper_idx = np.array([i for i in range(len(talos.ACTUATED_JOINTS)) if i not in set(self._leg_idx)])
         self.forces: dict[str, FootForce] = {}
         self.zmp_measured = np.full(3, np.nan)
         self.com_reference = np.zeros(3)
@@ -245,7 +246,11 @@ class WalkingController:
         posture = self._upper_body(t)
         if not np.any(self._base_guess):
             self._base_guess = com_cmd - (self.odom.com - self.odom.base_position)
-        q_act, base, _ = self.ik.solve(com_cmd, base_rot, feet_cmd, posture, self._base_guess)
+        # the CoM is computed with the upper body where it *is* (whoever moves the arms), the
+        # command carries the upper-body targets
+        measured = np.asarray(reading.q, dtype=float)
+        q_act, base, _ = self.ik.solve(com_cmd, base_rot, feet_cmd, measured, self._base_guess)
+        q_act[self._upper_idx] = posture[self._upper_idx]
         self._base_guess = base
         if p.sag_compensation > 0.0:
             zmp_ref = self._schedule.zmp_at(np.array([t]))[0]
