@@ -147,3 +147,28 @@ def test_arm_trajectory_and_gripper_while_walking():
     idx = [talos.ACTUATED_JOINTS.index(j) for j in joints]
     np.testing.assert_allclose(q[idx], target[-1], atol=0.03)
     assert q[talos.ACTUATED_JOINTS.index("gripper_right_joint")] < -0.2
+
+
+@pytest.mark.parametrize("cable_x", [0.65, 0.7])
+def test_monitor_stops_on_the_cable_at_the_breakpoint(cable_x):
+    """Thesis 6.5.3: the floor monitor sees a landed sole tilted against the plan and asks for a
+    stop; the robot stops at that breakpoint, standing balanced on the cable."""
+    world = make_world("cable", seed=10)
+    world.disturb("cable", action="place", x=cable_x, y=0.0)
+    ctrl = attach(world)
+    world.run(0.5)
+    ctrl.walk(patterns.straight(1.6))
+    seen = []
+
+    def monitor(w, c):
+        for step in c.take_landed():
+            seen.append(step)
+            if step.normal_error_rad > 0.01 and not c.standing:
+                c.stop()
+
+    fell, _ = run_until_standing(world, ctrl, 20.0, step_s=0.01, on_tick=monitor)
+    assert not fell
+    assert ctrl.standing
+    tilted = [s for s in seen if s.normal_error_rad > 0.01]
+    assert tilted and abs(tilted[0].planned_position[0] - 0.6) < 0.01  # the sole landing on the cable
+    assert seen[-1] is tilted[0]  # no step after the one that saw the cable
