@@ -8,6 +8,8 @@
   hyoka echo KEY [--count N]         print the decoded messages on a key expression
   hyoka walk straight|turn|side X    walk from where odometry says the robot is (m or rad)
   hyoka stop                         stop arm motions now and walking at the next breakpoint
+  hyoka joints NAME=RAD ... [--time S]  move joints to targets (a trajectory through the sim actor)
+  hyoka gripper left|right open|close
   hyoka router [--listen EP]         run a bare Zenoh router (for multi-host set-ups)
 """
 
@@ -37,6 +39,8 @@ from domain.errors import DomainError
 from domain.messages import (
     Disturbance,
     Goal,
+    GripperCommand,
+    JointTrajectoryCommand,
     ParamState,
     ParamUpdate,
     PoseStamped,
@@ -215,6 +219,30 @@ async def cmd_stop(args: argparse.Namespace) -> int:
     return 0
 
 
+async def cmd_joints(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    targets = parse_assignments(args.targets)
+    bad = {k: v for k, v in targets.items() if not isinstance(v, int | float)}
+    if bad:
+        raise DeployError(f"joint targets must be numbers [rad], got {bad}")
+    command = JointTrajectoryCommand(stamp=wall_stamp(), command_id=uuid.uuid4().hex[:8], names=tuple(targets),
+                                     times_s=np.array([args.time]), positions=np.array([list(targets.values())], float))
+    async with Bus(client_config(args)) as bus:
+        ack = await bus.request(K.ROBOT_TRAJECTORY, command, timeout=args.timeout)
+    print(json.dumps(to_plain(ack)))
+    return 0
+
+
+async def cmd_gripper(args: argparse.Namespace) -> int:
+    command = GripperCommand(stamp=wall_stamp(), command_id=uuid.uuid4().hex[:8], side=args.side,
+                             close=args.action == "close")
+    async with Bus(client_config(args)) as bus:
+        ack = await bus.request(K.ROBOT_GRIPPER, command, timeout=args.timeout)
+    print(json.dumps(to_plain(ack)))
+    return 0
+
+
 async def cmd_router(args: argparse.Namespace) -> int:
     config = BusConfig(mode="router", connect=tuple(args.connect or ()), listen=tuple(args.listen or [DEFAULT_ENDPOINT]))
     stop = asyncio.Event()
@@ -290,6 +318,18 @@ def build_parser() -> argparse.ArgumentParser:
     common(p)
     p.add_argument("--reason", default="operator")
     p.set_defaults(func=cmd_stop)
+
+    p = sub.add_parser("joints", help="move joints to targets through the robot interface")
+    common(p)
+    p.add_argument("targets", nargs="+", help="joint=radians, e.g. head_1_joint=0.7")
+    p.add_argument("--time", type=float, default=2.0, help="duration of the motion [s]")
+    p.set_defaults(func=cmd_joints)
+
+    p = sub.add_parser("gripper", help="open or close a gripper")
+    common(p)
+    p.add_argument("side", choices=("left", "right"))
+    p.add_argument("action", choices=("open", "close"))
+    p.set_defaults(func=cmd_gripper)
 
     p = sub.add_parser("router", help="run a bare Zenoh router")
     p.add_argument("--config", default=None, help="a Zenoh JSON5 config file (e.g. deploy/configs/*.json5)")
