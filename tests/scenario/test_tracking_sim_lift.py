@@ -1,0 +1,117 @@
+"""The tracker on the simulator's depth camera: the table's bottle is lifted, held up, and put back.
+
+`SimWorld.disturb("lift", height, duration)` moves a bottle up by `height` at once and holds it
+there for `duration` (then puts it back at once). A single 8 cm jump in one frame is far outside
+the filter's motion model, so the lift is done in 4 mm steps, one `lift` per frame (each holds the
+bottle where the previous one left it). To put it back, each frame lets the bottle fall freely from
+rest for one frame (`slide` by (0, 0) releases the hold and zeroes its velocity; it falls about
+5.7 mm in 34 ms) and a tiny `lift` catches it again, until it is less than a step above the table,
+where it is released. The scenario uses only the sim's disturbance API; ground truth is read to
+script the person's hand (when to release) and to check the result, never by the tracker.
+`TRK_SEED=n` runs the scenario with another seed (world noise and tracker) for measurements.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+from domain.tracking import ObjectTracker, TrackerParams, TrackState, reference_from_shapes
+from domain.tracking.cluster import reference_from_first_view
+from domain.tracking.planes import PlaneQuery, choose_plane, segment_planes
+from domain.tracking.rotation import euler_to_matrix
+from domain.tracking.shapes import Cylinder, Paint
+
+sim_world = pytest.importorskip("sim.world")
+catalog = pytest.importorskip("sim.scenes.catalog")
+
+SEED = int(os.environ.get("TRK_SEED", "0"))
+STEPS_PER_FRAME = 17  # 34 ms of sim time at the 2 ms step: about 30 frames per second
+LIFT_STEP_M = 0.004  # 4 mm a frame (0.12 m/s), as the slide scenario
+LIFT_FRAMES = 20  # 8 cm up
+HOLD_S = 60.0  # a lift holds longer than the scenario lasts; the next disturbance replaces it
+CATCH_M = 1e-6  # the tiny lift that catches the falling bottle where it is
+
+
+def cloud_in_base(img) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    t = img.camera_in_base
+    return (img.points.astype(np.float64) @ t[:3, :3].T + t[:3, 3]).astype(np.float32), img.colors, t[:3, 3]
+
+
+def truth_in_base(world, name: str) -> np.ndarray:
+    tr = world.truth()
+    return np.linalg.inv(tr.base.matrix()) @ tr.objects[name].matrix()
+
+
+def frames_to_resume(states: list[TrackState], moved: int) -> int:
+    """Frames from the first moved frame until the tracker reports Tracking (0: at once)."""
+    return next(k for k in range(moved, len(states)) if states[k] is TrackState.TRACKING) - moved
+
+
+@pytest.mark.slow
+def test_tracks_the_sim_bottle_lifted_and_put_back() -> None:
+    w = sim_world.SimWorld("table", seed=SEED, robot_start=(-0.4, 0.0, 0.0))
+    end = w.command_trajectory(["head_1_joint", "head_2_joint"], [1.0], [[0.75, 0.24]])
+    while w.time < end + 0.2:
+        w.step(50)
+    xyz, rgb, _ = cloud_in_base(w.depth_camera())
+    top = choose_plane(segment_planes(xyz), PlaneQuery(direction=(0, 0, 1), area=0.66))
+    _, pose0 = reference_from_first_view(xyz, rgb, top, name="plastic_bottle")
+    cyan = (0.2, 0.8, 0.9)  # the bottle geom's rgba in the scene catalog (object geometry)
+    ref = reference_from_shapes(
+        (Cylinder(catalog.BOTTLE_RADIUS_M, catalog.BOTTLE_HALF_HEIGHT_M, Paint(cyan)),), 0.004, "bottle"
+    )
+    tracker = ObjectTracker(ref, pose0, TrackerParams(), np.random.default_rng(SEED), frame="base_link",
+                            initial_spread=np.array([0.015, 0.015, 0.015, 0.05, 0.05, 0.05]))
+    rest_z = w.truth().objects["plastic_bottle"].position[2]
+    up_at, down_at, n_frames = 40, 90, 145
+    lowering = False
+    pos_err, tilt_err, states, times, particles, heights = [], [], [], [], [], []
+    for k in range(n_frames):
+        if up_at <= k < up_at + LIFT_FRAMES:
+            w.disturb("lift", object="plastic_bottle", height=LIFT_STEP_M, duration=HOLD_S)
+        if k == down_at:
+            lowering = True
+        if lowering:
+            w.disturb("slide", object="plastic_bottle", dx=0.0, dy=0.0)  # let go: it falls from rest
+        w.step(STEPS_PER_FRAME)
+        if lowering:
+            if w.truth().objects["plastic_bottle"].position[2] - rest_z > 0.006:
+                w.disturb("lift", object="plastic_bottle", height=CATCH_M, duration=HOLD_S)  # caught
+            else:
+                lowering = False  # it is on the table again
+        xyz, rgb, origin = cloud_in_base(w.depth_camera())  # origin: the camera in base_link
+        e = tracker.update(xyz, rgb, w.time, frame="base_link", viewpoint=origin)
+        truth = truth_in_base(w, "plastic_bottle")
+        pos_err.append(np.linalg.norm(e.pose[:3] - truth[:3, 3]))
+        axis = euler_to_matrix(e.pose[3:])[:, 2]
+        tilt_err.append(np.degrees(np.arccos(np.clip(abs(axis @ truth[:3, 2]), -1, 1))))
+        states.append(e.state)
+        times.append(e.compute_time)
+        particles.append(e.particles)
+        heights.append(w.truth().objects["plastic_bottle"].position[2] - rest_z)
+    tracker.close()
+    pos_err_a, tilt_a, h = np.array(pos_err), np.array(tilt_err), np.array(heights)
+    stable = np.array([s is TrackState.STABLE for s in states])
+    times_a = np.array(times)
+    held = np.r_[False, stable[1:] & stable[:-1]]  # Stable frames after the one that entered Stable
+    ok = slice(15, None)
+    print(f"\nsim bottle lift: rms {np.sqrt(np.mean(pos_err_a[ok] ** 2)) * 1e3:.2f} mm, max {pos_err_a[ok].max() * 1e3:.2f} mm,"
+          f" tilt rms {np.sqrt(np.mean(tilt_a[ok] ** 2)):.2f} deg, max {tilt_a[ok].max():.2f} deg,"
+          f" lifted {h.max() * 1e3:.0f} mm, stable share {stable.mean():.2f},"
+          f" resume up {frames_to_resume(states, up_at)} down {frames_to_resume(states, down_at)} frames,"
+          f" particles {np.mean(np.array(particles)[~stable]):.0f},"
+          f" compute ms median held stable {np.median(times_a[held]) * 1e3:.2f} tracking {np.median(times_a[~stable]) * 1e3:.2f}")
+    assert h[up_at + LIFT_FRAMES - 1] > 0.075 and abs(h[-1]) < 0.002  # the scenario did lift and put back
+    assert np.sqrt(np.mean(pos_err_a[ok] ** 2)) < 0.005
+    assert pos_err_a[ok].max() < 0.015
+    assert np.sqrt(np.mean(tilt_a[ok] ** 2)) < 3.0
+    assert all(s is not TrackState.LOST for s in states)
+    # Stable in each still phase: on the table, held in the air, back on the table
+    for still in (slice(15, up_at), slice(up_at + LIFT_FRAMES, down_at), slice(down_at + 25, n_frames)):
+        assert stable[still].any()
+    assert stable[up_at - 1] and stable[down_at - 1]  # still before each move
+    assert (np.array(particles)[held] == 0).all()  # held Stable frames run no filter
+    assert frames_to_resume(states, up_at) <= 3 and frames_to_resume(states, down_at) <= 3
