@@ -35,7 +35,8 @@ STEPS_PER_FRAME = 17  # 34 ms of sim time at the 2 ms step: about 30 frames per 
 HEAD = (0.65, -0.05)  # head_1 (pitch down) and head_2 (yaw) [rad]: the handle near the image centre
 ROBOT_START = (0.6, -0.3, 0.0)  # 0.85 m in front of the handle (x, y [m], yaw [rad])
 OPEN_RAD_PER_FRAME = 0.008  # 0.24 rad/s: the handle, 0.8 m from the hinge, moves 6.4 mm a frame
-OPEN_FRAMES = 60  # the door opens by 0.48 rad (27 deg)
+OPEN_FRAMES = 60  # the door opens by 0.48 rad (27 deg), rests, then swings back by 0.2 rad:
+CLOSE_FRAMES = 25
 
 
 def free_door(world) -> None:
@@ -112,11 +113,16 @@ def test_tracks_the_door_handle_while_the_door_opens() -> None:
     ref = reference_from_shapes(tuple(shapes), 0.004, "door_handle")
     tracker = ObjectTracker(ref, pose0, TrackerParams(), np.random.default_rng(SEED), frame="base_link",
                             initial_spread=np.array([0.015, 0.015, 0.015, 0.05, 0.05, 0.05]))
-    start_frame, n_frames = 30, 30 + OPEN_FRAMES + 30
+    start_frame = 30
+    close_frame = start_frame + OPEN_FRAMES + 30
+    n_frames = close_frame + CLOSE_FRAMES + 25
+    opened = OPEN_FRAMES * OPEN_RAD_PER_FRAME
     pos_err, rot_err, states, times, angles, yaws, particles = [], [], [], [], [], [], []
     for k in range(n_frames):
         if start_frame <= k < start_frame + OPEN_FRAMES:
             set_door_angle(w, (k - start_frame + 1) * OPEN_RAD_PER_FRAME)
+        if close_frame <= k < close_frame + CLOSE_FRAMES:
+            set_door_angle(w, opened - (k - close_frame + 1) * OPEN_RAD_PER_FRAME)
         w.step(STEPS_PER_FRAME)
         xyz, rgb, cam = cloud_in_base(w.depth_camera())
         e = tracker.update(xyz, rgb, w.time, frame="base_link", viewpoint=cam[:3, 3])
@@ -137,21 +143,25 @@ def test_tracks_the_door_handle_while_the_door_opens() -> None:
     stable = np.array([s is TrackState.STABLE for s in states])
     held = np.r_[False, stable[1:] & stable[:-1]]  # Stable frames after the one that entered Stable
     times_a = np.array(times)
-    resume = next(k for k in range(start_frame, n_frames) if states[k] is TrackState.TRACKING) - start_frame
-    turned = float(wrap(yaws[-1] - yaws[0]))
+    resume = [next(k for k in range(m, n_frames) if states[k] is TrackState.TRACKING) - m
+              for m in (start_frame, close_frame)]
+    turned = float(wrap(yaws[close_frame - 1] - yaws[0]))
+    turned_back = float(wrap(yaws[close_frame - 1] - yaws[-1]))
     print(f"\nsim handle: rms {np.sqrt(np.mean(pos_err_a[ok] ** 2)) * 1e3:.2f} mm, max {pos_err_a[ok].max() * 1e3:.2f} mm,"
           f" rot rms {np.sqrt(np.mean(rot_err_a[ok] ** 2)):.2f} deg (x {axes_rms[0]:.2f}, y {axes_rms[1]:.2f},"
-          f" z {axes_rms[2]:.2f}), max {rot_err_a[ok].max():.2f} deg, door {angles[-1]:.3f} rad, yaw turned {turned:.3f} rad,"
-          f" stable share {stable.mean():.2f}, resume {resume} frames,"
+          f" z {axes_rms[2]:.2f}), max {rot_err_a[ok].max():.2f} deg, door {angles[close_frame - 1]:.3f} then {angles[-1]:.3f} rad,"
+          f" yaw turned {turned:.3f} then back {turned_back:.3f} rad,"
+          f" stable share {stable.mean():.2f}, resume {resume[0]} and {resume[1]} frames,"
           f" particles {np.mean(np.array(particles)[~stable]):.0f},"
           f" compute ms median held stable {np.median(times_a[held]) * 1e3:.2f} tracking {np.median(times_a[~stable]) * 1e3:.2f}")
-    assert angles[-1] > 0.45  # the door did open
+    assert angles[close_frame - 1] > 0.45 and abs(angles[-1] - 0.28) < 0.01  # the door did open and swing back
     assert np.sqrt(np.mean(pos_err_a[ok] ** 2)) < 0.007
     assert pos_err_a[ok].max() < 0.015
     assert np.sqrt(np.mean(rot_err_a[ok] ** 2)) < 10.0  # dominated by the bar's own axis (y), see docs
     assert axes_rms[0] < 3.0 and axes_rms[2] < 3.0
-    assert abs(turned - angles[-1]) < 0.05  # the estimate turned with the door
+    assert abs(turned - angles[close_frame - 1]) < 0.05  # the estimate turned with the door
+    assert abs(turned_back - (angles[close_frame - 1] - angles[-1])) < 0.05
     assert all(s is not TrackState.LOST for s in states)
-    assert stable[15:start_frame].any() and stable[start_frame - 1] and stable[-10:].all()
+    assert stable[15:start_frame].any() and stable[start_frame - 1] and stable[close_frame - 1] and stable[-10:].all()
     assert (np.array(particles)[held] == 0).all()  # held Stable frames run no filter
-    assert resume <= 3
+    assert max(resume) <= 3
