@@ -12,7 +12,7 @@ from domain.execution.actions import (
     parse_action,
 )
 from domain.execution.errors import ExecutionError, UnknownAction
-from domain.execution.feedback import FeedbackParams, target_moved
+from domain.execution.feedback import FeedbackParams, compensated, target_moved
 from domain.execution.geometry import (
     ITEMS,
     ItemGeometry,
@@ -40,6 +40,7 @@ __all__ = [
     "Release",
     "SymbolicAction",
     "UnknownAction",
+    "compensated",
     "hold_offset",
     "lifted",
     "parse_action",

@@ -37,3 +37,14 @@ def target_moved(planned_for: np.ndarray, latest: np.ndarray, params: FeedbackPa
         return False
     distance = float(np.linalg.norm(np.asarray(latest, dtype=float) - np.asarray(planned_for, dtype=float)))
     return distance > params.threshold_m
+
+
+def compensated(target: np.ndarray, planned_for: np.ndarray, reached: np.ndarray) -> np.ndarray:
+    """The next target for a hand that reached `reached` when sent to `planned_for` (4 x 4 tool
+    poses [m]): the target moved by the opposite of the position error. The walking controller
+    balances with its own legs, so the hand lands a few cm off the IK's plan; the error is nearly
+    the same for nearby postures, so aiming off by it cancels most of it."""
+    error = np.asarray(reached, dtype=float)[:3, 3] - np.asarray(planned_for, dtype=float)[:3, 3]
+    out = np.array(target, dtype=float)
+    out[:3, 3] -= error
+    return out

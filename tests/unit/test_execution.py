@@ -139,3 +139,17 @@ def test_pme_clock_accumulates_each_phase() -> None:
     assert (clock.perception_s, clock.planning_s, clock.execution_s) == (0.5, 0.5, 2.0)
     with pytest.raises(ValueError, match="phase"), clock.phase("dreaming"):
         pass
+
+
+@given(err=st.tuples(st.floats(-0.1, 0.1), st.floats(-0.1, 0.1), st.floats(-0.1, 0.1)))
+def test_compensation_aims_off_by_the_opposite_of_the_error(err: tuple[float, float, float]) -> None:
+    from domain.execution import compensated
+
+    planned = side_grasp(np.array([0.5, 0.2, 0.8]), ITEMS["cup"], "left", np.zeros(2))
+    reached = planned.copy()
+    reached[:3, 3] += err
+    target = lifted(planned, 0.05)
+    out = compensated(target, planned, reached)
+    assert np.allclose(out[:3, :3], target[:3, :3])
+    # a hand that repeats the same error lands on the target
+    assert np.allclose(out[:3, 3] + np.asarray(err), target[:3, 3])

@@ -1,0 +1,451 @@
+"""The executor actor: carries out one symbolic action at a time (exec/command, by name and
+symbol arguments, never coordinates), always from the latest geometric state, and reports it on
+exec/status with its perception/planning/execution times (thesis 6.6, Fig. 6.22).
+
+Actions of the tea domain: reach_grasp (side grasp computed from the tracked item pose, IK
+approach, arm trajectory, gripper closed, then a small settling lift so the wrist carries the
+load), pick (lift), reach_put (down onto the support) and release (open, withdraw), pour (the
+hold hand brings the cup to the pouring spot, the pour hand brings the bottle upright above it,
+then the IK's pour path tilts it about its top, holds, and tilts it back). While the arm moves
+toward a tracked item the motion is re-planned from the latest tracked pose when the item moved
+more than `replan_threshold_m` (local feedback, thesis 6.6.1; `domain.execution.feedback`).
+
+exec/stop stops at once: the running action is cancelled, rpc/robot/stop is sent and the arm and
+torso joints are held where they are; the executor reports "stopped".
+
+At start it points the head at the table and asks the tracker to follow every item of
+`track` (the first view near the given point is the item: prior knowledge, like the grounding's
+table). The pure parts are `domain.execution`.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import math
+import time
+from typing import Any, ClassVar
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from actors.base import Actor
+from actors.runner import main_for
+from bus import keys as K
+from bus.errors import BusError
+from bus.session import wall_stamp
+from domain.errors import DomainError
+from domain.execution import (
+    ARM_SIDES,
+    ITEMS,
+    FeedbackParams,
+    Pick,
+    PmeClock,
+    Pour,
+    ReachGrasp,
+    ReachPut,
+    Release,
+    SymbolicAction,
+    lifted,
+    parse_action,
+    pour_poses,
+    side_grasp,
+    target_moved,
+    translated,
+)
+from domain.grounding.world import tea_world
+from domain.ik import frame_pose, load_ik_model
+from domain.messages import (
+    ActionCommand,
+    ActionStatus,
+    ArmMotionPlan,
+    ArmMotionRequest,
+    CommandAck,
+    GripperCommand,
+    JointState,
+    JointTrajectoryCommand,
+    ObjectPose,
+    Pose,
+    PoseStamped,
+    StopCommand,
+    TrackRequest,
+)
+from domain.robot import talos
+from domain.robot.kinematics import configuration
+from domain.robot.model import load_talos
+
+IK_PLAN = K.RPC.format(service="ik/plan")
+TRACK = K.RPC.format(service="tracker/track")
+LEG_JOINTS = frozenset((*talos.LEG_JOINTS["left"], *talos.LEG_JOINTS["right"]))
+HOLD_JOINTS = (*talos.TORSO_JOINTS, *talos.ARM_JOINTS["left"], *talos.ARM_JOINTS["right"])
+
+
+class ActionFailed(Exception):
+    """The action cannot be carried out; the message says why (reported as "failed")."""
+
+
+def _pose_msg(tool: np.ndarray) -> Pose:
+    return Pose(np.asarray(tool[:3, 3], dtype=float), Rotation.from_matrix(tool[:3, :3]).as_quat())
+
+
+class ExecutorActor(Actor):
+    """Serves exec/command and exec/stop; publishes ActionStatus on exec/status."""
+
+    DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {
+        "look": [0.78, 0.0],
+        "track": {"plastic_bottle": [0.5, 0.22, 0.82], "cup": [0.5, -0.22, 0.77]},
+        "replan_threshold_m": 0.03,
+        "max_replans": 5,
+        "feedback_period_s": 0.1,
+        "lift_m": 0.10,
+        "settle_lift_m": 0.012,
+        "withdraw_m": 0.10,
+        "pregrasp_m": 0.10,
+        "corrections": 0,
+        "correct_below_m": 0.008,
+        "pour_spot": [0.46, -0.04, 0.88],
+        "pour_clearance_m": 0.02,
+        "pour_hold_s": 1.5,
+        "speed": 0.5,
+        "settle_s": 0.3,
+        "perception_timeout_s": 5.0,
+        "fresh_s": 1.0,
+        "ik_timeout_s": 15.0,
+    }
+
+    async def setup(self) -> None:
+        self.robot = await self.run_blocking(load_talos)
+        await self.run_blocking(load_ik_model)  # frame_pose's model, built once before serving
+        self.world = tea_world()
+        self.joints: JointState | None = None
+        self.base: PoseStamped | None = None
+        self.poses: dict[str, tuple[float, ObjectPose]] = {}
+        self.picked_from: dict[str, np.ndarray] = {}
+        self.current: asyncio.Task[None] | None = None
+        self.current_cmd: ActionCommand | None = None
+        self.current_clock: PmeClock | None = None
+        self.last_stop_latency_s = math.nan
+        self._status = self.publisher(K.EXEC_STATUS)
+        self.subscribe(K.SENSOR_JOINT_STATE, JointState, self._on_joints, latest_only=True)
+        self.subscribe(K.ODOMETRY, PoseStamped, self._on_base, latest_only=True)
+        self.subscribe(K.OBJECT_POSE.format(name="*"), ObjectPose, self._on_object, capacity=256)
+        self.subscribe(K.EXEC_COMMAND, ActionCommand, self._on_command)
+        self.subscribe(K.EXEC_STOP, StopCommand, self._on_stop)
+        self.spawn(self._start_perception(), name="start-perception")
+
+    # -- inputs ------------------------------------------------------------------------------------
+    def _on_joints(self, joints: JointState) -> None:
+        self.joints = joints
+
+    def _on_base(self, base: PoseStamped) -> None:
+        self.base = base
+
+    def _on_object(self, pose: ObjectPose) -> None:
+        self.poses[pose.name] = (time.monotonic(), pose)
+
+    async def _start_perception(self) -> None:
+        """Look at the table and start the trackers; retries until the sim and tracker answer."""
+        pitch, yaw = (float(v) for v in self.params["look"])
+        pending = dict(self.params["track"])
+        looked = False
+        while not looked or pending:
+            try:
+                if not looked:
+                    await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
+                        stamp=wall_stamp(), command_id="look", names=talos.HEAD_JOINTS, times_s=np.array([1.0]),
+                        positions=np.array([[pitch, yaw]])), timeout=5.0, expected=CommandAck)
+                    looked = True
+                for name, near in list(pending.items()):
+                    await self.request(TRACK, TrackRequest(stamp=wall_stamp(), name=name,
+                                                           options={"near": [float(v) for v in near]}),
+                                       timeout=5.0, expected=CommandAck)
+                    del pending[name]
+                    self.log.info("tracking_started", item=name)
+            except BusError as exc:
+                self.counters["perception_retries"] += 1
+                if self.counters["perception_retries"] % 10 == 1:
+                    self.log.info("waiting_for_services", error=str(exc))
+                await asyncio.sleep(0.5)
+
+    # -- commands ----------------------------------------------------------------------------------
+    def _report(self, cmd: ActionCommand, state: str, clock: PmeClock | None, detail: str = "",
+                progress: float = 0.0) -> None:
+        c = clock or PmeClock()
+        self._status.put(ActionStatus(stamp=wall_stamp(), seq=cmd.seq, name=cmd.name, state=state, progress=progress,
+                                      detail=detail, t_perception_s=c.perception_s, t_planning_s=c.planning_s,
+                                      t_execution_s=c.execution_s))
+
+    async def _on_command(self, cmd: ActionCommand) -> None:
+        if self.current is not None and not self.current.done():
+            self.log.warning("command_preempts", old=self.current_cmd.seq if self.current_cmd else None, new=cmd.seq)
+            await self._cancel_current("preempted by a new command")
+        self.current_cmd, self.current_clock = cmd, PmeClock()
+        self.current = self.spawn(self._execute(cmd, self.current_clock), name=f"action-{cmd.seq}")
+
+    async def _cancel_current(self, reason: str) -> None:
+        task, cmd = self.current, self.current_cmd
+        if task is None or task.done():
+            return
+        task.cancel()
+        with contextlib.suppress(asyncio.CancelledError):
+            await task
+        if cmd is not None:
+            self._report(cmd, "stopped", self.current_clock, reason)
+
+    async def _on_stop(self, stop: StopCommand) -> None:
+        received = time.monotonic()
+        task = self.current
+        if task is not None and not task.done():
+            task.cancel()
+        await self._halt_arms(stop.reason or "stop")
+        self.last_stop_latency_s = time.monotonic() - received
+        self.counters["stops"] += 1
+        self.log.info("stopped", reason=stop.reason, latency_ms=round(self.last_stop_latency_s * 1e3, 1))
+        if task is not None and not task.done():
+            with contextlib.suppress(asyncio.CancelledError):
+                await task
+        if self.current_cmd is not None and task is not None:
+            self._report(self.current_cmd, "stopped", self.current_clock,
+                         f"stopped ({stop.reason}); arms held {self.last_stop_latency_s * 1e3:.0f} ms after the stop")
+
+    async def _halt_arms(self, reason: str) -> None:
+        """rpc/robot/stop (walking stops at its next breakpoint) and, at the same time, hold the
+        torso and arm joints where they are now (the walking controller's stop leaves arm
+        trajectories running)."""
+        calls = [self.request(K.ROBOT_STOP, StopCommand(stamp=wall_stamp(), reason=reason), timeout=2.0)]
+        if self.joints is not None:
+            index = {n: i for i, n in enumerate(self.joints.names)}
+            names = tuple(n for n in HOLD_JOINTS if n in index)
+            now = np.array([[self.joints.position[index[n]] for n in names]])
+            calls.append(self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
+                stamp=wall_stamp(), command_id="hold", names=names, times_s=np.array([0.05]), positions=now),
+                timeout=2.0))
+        for result in await asyncio.gather(*calls, return_exceptions=True):
+            if isinstance(result, Exception):
+                self.log.error("halt_failed", error=str(result))
+
+    async def _execute(self, cmd: ActionCommand, clock: PmeClock) -> None:
+        self._report(cmd, "running", clock, f"{cmd.name} {' '.join(cmd.args)}")
+        try:
+            action = parse_action(cmd.name, cmd.args, frozenset(self.world.items), frozenset(self.world.supports))
+            detail = await self._run(action, clock, cmd)
+        except (ActionFailed, DomainError, BusError) as exc:
+            self.counters["actions_failed"] += 1
+            self.log.warning("action_failed", seq=cmd.seq, action=cmd.name, error=str(exc))
+            self._report(cmd, "failed", clock, str(exc))
+            return
+        self.counters["actions_succeeded"] += 1
+        self.log.info("action_done", seq=cmd.seq, action=cmd.name, t_perception_s=round(clock.perception_s, 3),
+                      t_planning_s=round(clock.planning_s, 3), t_execution_s=round(clock.execution_s, 3), detail=detail)
+        self._report(cmd, "succeeded", clock, detail, progress=1.0)
+
+    async def _run(self, action: SymbolicAction, clock: PmeClock, cmd: ActionCommand) -> str:
+        if isinstance(action, ReachGrasp):
+            return await self._reach_grasp(action, clock)
+        if isinstance(action, Pick):
+            return await self._pick(action, clock)
+        if isinstance(action, ReachPut):
+            return await self._reach_put(action, clock)
+        if isinstance(action, Release):
+            return await self._release(action, clock)
+        if isinstance(action, Pour):
+            return await self._pour(action, clock)
+        raise ActionFailed(f"no motion for {cmd.name}")
+
+    # -- geometric state ---------------------------------------------------------------------------
+    def _q(self) -> np.ndarray:
+        if self.joints is None or self.base is None:
+            raise ActionFailed("no robot state yet (joint state and odometry)")
+        return configuration(self.robot, self.joints.names, self.joints.position, self.base.pose.position,
+                             self.base.pose.orientation)
+
+    def _tool(self, side: str) -> np.ndarray:
+        return np.asarray(frame_pose(self._q(), side).homogeneous)
+
+    def _sim_time(self) -> float:
+        return self.joints.stamp.robot_time_s if self.joints is not None else -math.inf
+
+    def _latest(self, name: str) -> ObjectPose | None:
+        seen = self.poses.get(name)
+        if seen is None or time.monotonic() - seen[0] > float(self.params["fresh_s"]) or seen[1].state == "lost":
+            return None
+        return seen[1]
+
+    async def _item(self, name: str, clock: PmeClock) -> np.ndarray:
+        """The latest tracked centre of `name` [m]; waits (perception time) for a fresh one."""
+        with clock.phase("perception"):
+            deadline = time.monotonic() + float(self.params["perception_timeout_s"])
+            while (pose := self._latest(name)) is None:
+                if time.monotonic() > deadline:
+                    raise ActionFailed(f"no fresh tracked pose of {name!r} within "
+                                       f"{self.params['perception_timeout_s']} s")
+                await asyncio.sleep(0.02)
+            return np.asarray(pose.pose.position, dtype=float)
+
+    # -- motions -----------------------------------------------------------------------------------
+    async def _plan(self, side: str, kind: str, target: np.ndarray, clock: PmeClock, **extra: Any) -> ArmMotionPlan:
+        with clock.phase("planning"):
+            plan = await self.request(IK_PLAN, ArmMotionRequest(
+                stamp=wall_stamp(), arm=side, kind=kind, target=_pose_msg(target),
+                params={"speed": float(self.params["speed"]), **extra}),
+                timeout=float(self.params["ik_timeout_s"]), expected=ArmMotionPlan)
+        if not plan.feasible:
+            raise ActionFailed(f"IK {kind} for the {side} arm is infeasible: {plan.reason}")
+        return plan
+
+    async def _send(self, plan: ArmMotionPlan, command_id: str) -> float:
+        """Command the plan's upper-body joints (the walking controller balances the legs itself)."""
+        keep = [i for i, n in enumerate(plan.names) if n not in LEG_JOINTS]
+        ack = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
+            stamp=wall_stamp(), command_id=command_id, names=tuple(plan.names[i] for i in keep), times_s=plan.times_s,
+            positions=np.asarray(plan.positions)[:, keep]), timeout=5.0, expected=CommandAck)
+        if not ack.accepted or ack.ends_at_s is None:
+            raise ActionFailed(f"robot refused trajectory {command_id}: {ack.detail}")
+        return float(ack.ends_at_s)
+
+    async def _wait_until(self, sim_time_s: float, clock: PmeClock) -> None:
+        with clock.phase("execution"):
+            while self._sim_time() < sim_time_s:
+                await asyncio.sleep(0.02)
+
+    async def _move(self, plan: ArmMotionPlan, command_id: str, clock: PmeClock) -> None:
+        with clock.phase("execution"):
+            ends = await self._send(plan, command_id)
+        await self._wait_until(ends + float(self.params["settle_s"]), clock)
+
+    async def _grip(self, side: str, close: bool, clock: PmeClock) -> None:
+        with clock.phase("execution"):
+            ack = await self.request(K.ROBOT_GRIPPER, GripperCommand(stamp=wall_stamp(), command_id=f"grip-{side}",
+                                                                     side=side, close=close),
+                                     timeout=5.0, expected=CommandAck)
+        await self._wait_until(float(ack.ends_at_s or self._sim_time()) + 0.2, clock)
+
+    # -- actions -----------------------------------------------------------------------------------
+    def _viewer_xy(self) -> np.ndarray:
+        if self.base is None:
+            raise ActionFailed("no odometry yet")
+        return np.asarray(self.base.pose.position[:2], dtype=float)
+
+    async def _follow(self, a: ReachGrasp, side: str, target_of, stage: str, clock: PmeClock,
+                      feedback: FeedbackParams, centre: np.ndarray, replans: int) -> tuple[np.ndarray, np.ndarray, int]:
+        """Approach `target_of(centre)` and follow the tracked item while moving: re-plan from the
+        latest tracked pose when it moved beyond the threshold. Returns the target reached for,
+        the item centre it was planned for, and the re-plans done."""
+        target = target_of(centre)
+        plan = await self._plan(side, "approach", target, clock)
+        with clock.phase("execution"):
+            ends = await self._send(plan, f"{stage}-{a.item}")
+        while self._sim_time() < ends:
+            with clock.phase("execution"):
+                await asyncio.sleep(feedback.period_s)
+            latest = self._latest(a.item)
+            if latest is None:
+                continue
+            now = np.asarray(latest.pose.position, dtype=float)
+            if target_moved(centre, now, feedback, replans):
+                self.log.info("replan_reach", item=a.item, stage=stage, moved_m=round(float(np.linalg.norm(now - centre)), 3),
+                              replans=replans + 1)
+                target = translated(target, now - centre)  # the same grasp, moved with the item
+                centre = now
+                plan = await self._plan(side, "approach", target, clock)
+                with clock.phase("execution"):
+                    ends = await self._send(plan, f"{stage}-{a.item}-{replans + 1}")
+                replans += 1
+                self.counters["local_replans"] += 1
+        await self._wait_until(ends + float(self.params["settle_s"]), clock)
+        return target, centre, replans
+
+    async def _reach_grasp(self, a: ReachGrasp, clock: PmeClock) -> str:
+        side, item = ARM_SIDES[a.arm], ITEMS[a.item]
+        feedback = FeedbackParams(float(self.params["replan_threshold_m"]), int(self.params["max_replans"]),
+                                  float(self.params["feedback_period_s"]))
+        back = float(self.params["pregrasp_m"])
+        centre = await self._item(a.item, clock)
+        grasp = side_grasp(centre, item, side, self._viewer_xy())
+        offset = grasp[:3, 3] - centre  # the grasp point relative to the item's centre
+
+        def pregrasp(c: np.ndarray) -> np.ndarray:
+            g = translated(grasp, c + offset - grasp[:3, 3])
+            return translated(g, g[:3, 2] * back)  # tool +z points back along the approach
+
+        # stage 1: to the pre-grasp pose; the hand lands a few cm off (the walker balances with its legs)
+        pre, centre, replans = await self._follow(a, side, pregrasp, "pregrasp", clock, feedback, centre, 0)
+        aim = pre
+        for k in range(int(self.params["corrections"])):  # servo the hand onto the pre-grasp pose
+            error = self._tool(side)[:3, 3] - pre[:3, 3]
+            if float(np.linalg.norm(error)) < float(self.params["correct_below_m"]):
+                break
+            aim = translated(aim, -error)  # aim off by what is still missing
+            try:
+                plan = await self._plan(side, "reach", aim, clock)
+            except ActionFailed as exc:
+                self.log.info("correction_skipped", reason=str(exc))
+                break
+            await self._move(plan, f"correct-{a.item}-{k}", clock)
+        shift = aim[:3, 3] - pre[:3, 3] - (self._tool(side)[:3, 3] - pre[:3, 3])  # the offset that lands the hand
+        # stage 2: in to the grasp, aimed off by the pre-grasp error, still following the item
+        _, centre, replans = await self._follow(
+            a, side, lambda c: translated(grasp, c + offset - grasp[:3, 3] + shift),
+            "grasp", clock, feedback, centre, replans)
+        miss = float(np.linalg.norm(self._tool(side)[:3, 3] - (centre + offset)))
+        await self._grip(side, True, clock)
+        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)
+        await self._move(plan, f"settle-{a.item}", clock)
+        return (f"grasped {a.item} with the {side} hand at {np.round(centre, 3).tolist()} (hand {miss * 1e3:.0f} mm "
+                f"from the grasp point) after {replans} re-plans")
+
+    async def _pick(self, a: Pick, clock: PmeClock) -> str:
+        side = ARM_SIDES[a.arm]
+        self.picked_from[a.item] = await self._item(a.item, clock)
+        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["lift_m"])), clock)
+        await self._move(plan, f"pick-{a.item}", clock)
+        return f"lifted {a.item} by {self.params['lift_m']} m"
+
+    async def _reach_put(self, a: ReachPut, clock: PmeClock) -> str:
+        side, item = ARM_SIDES[a.arm], ITEMS[a.item]
+        centre = await self._item(a.item, clock)
+        support = self.world.supports[a.support]
+        goal = self.picked_from.get(a.item, centre).copy()
+        goal[2] = support.top_z + item.half_height_m + 0.005
+        plan = await self._plan(side, "reach", translated(self._tool(side), goal - centre), clock)
+        await self._move(plan, f"put-{a.item}", clock)
+        return f"put {a.item} on {a.support} at {np.round(goal, 3).tolist()}"
+
+    async def _release(self, a: Release, clock: PmeClock) -> str:
+        side = ARM_SIDES[a.arm]
+        await self._grip(side, False, clock)
+        tool = self._tool(side)
+        back = translated(tool, tool[:3, 2] * float(self.params["withdraw_m"]))  # tool +z points back along the approach
+        plan = await self._plan(side, "reach", back, clock)
+        await self._move(plan, f"withdraw-{side}", clock)
+        return f"released {a.item}"
+
+    async def _pour(self, a: Pour, clock: PmeClock) -> str:
+        pour_side, hold_side = ARM_SIDES[a.pour_arm], ARM_SIDES[a.hold_arm]
+        source, target = ITEMS[a.from_item], ITEMS[a.to_item]
+        spot = np.asarray(self.params["pour_spot"], dtype=float)
+        clearance = float(self.params["pour_clearance_m"])
+        cup = await self._item(a.to_item, clock)
+        bottle = await self._item(a.from_item, clock)
+        placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot, clearance)
+        plan = await self._plan(hold_side, "reach", placed.hold_tool, clock)
+        await self._move(plan, f"pour-hold-{a.to_item}", clock)
+        # the cup is where it is now, not where it was sent: place the bottle over the tracked cup
+        cup = await self._item(a.to_item, clock)
+        bottle = await self._item(a.from_item, clock)
+        placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, cup, clearance)
+        plan = await self._plan(pour_side, "reach", placed.pour_tool, clock)
+        await self._move(plan, f"pour-above-{a.to_item}", clock)
+        upright = self._tool(pour_side)
+        spout = (await self._item(a.from_item, clock)) + np.array([0.0, 0.0, source.half_height_m])
+        tilt_axis = [1.0, 0.0, 0.0] if pour_side == "left" else [-1.0, 0.0, 0.0]  # the top leans toward the other hand
+        plan = await self._plan(pour_side, "pour", translated(upright, spout - upright[:3, 3]), clock, tilt_axis=tilt_axis)
+        await self._move(plan, f"pour-tilt-{a.from_item}", clock)
+        await self._wait_until(self._sim_time() + float(self.params["pour_hold_s"]), clock)
+        plan = await self._plan(pour_side, "reach", upright, clock)
+        await self._move(plan, f"pour-back-{a.from_item}", clock)
+        return f"poured {a.from_item} into {a.to_item} over {np.round(cup, 3).tolist()}"
+
+
+if __name__ == "__main__":
+    main_for(ExecutorActor)

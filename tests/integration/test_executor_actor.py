@@ -1,0 +1,96 @@
+"""The executor actor on a real bus with the sim, sensors, tracker and IK: a symbolic reach toward
+the tracked cup runs and reports its P/M/E times; exec/stop halts the arm at once and the action
+is reported "stopped"; actions it cannot carry out fail with a clear reason and nothing moves."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import time
+
+import numpy as np
+import pytest
+
+from bus.session import Bus, Subscription, wall_stamp
+from domain.messages import ActionCommand, ActionStatus, JointState, ObjectPose, StopCommand
+from domain.robot import talos
+from tests.integration.conftest import ActorProcesses, wait_alive
+from tests.integration.test_tea_task import tea_system
+
+ARM = talos.ARM_JOINTS["right"]
+
+
+async def next_status(sub: Subscription, seq: int, states: tuple[str, ...], timeout: float = 30.0) -> ActionStatus:
+    async with asyncio.timeout(timeout):
+        while True:
+            status = (await sub.get()).decode(ActionStatus)
+            if status.seq == seq and status.state in states:
+                return status
+
+
+async def arm_positions(sub: Subscription) -> tuple[float, np.ndarray]:
+    joints = (await sub.get()).decode(JointState)
+    index = {n: i for i, n in enumerate(joints.names)}
+    return joints.stamp.robot_time_s, np.array([joints.position[index[j]] for j in ARM])
+
+
+async def start(router: Bus, actors: ActorProcesses) -> None:
+    system = tea_system()
+    names = ("sim", "sensors", "tracker", "ik", "executor")
+    for name in names:
+        actors.start(system[name]["module"], name, json.dumps(system[name].get("params", {})))
+    for name in names:
+        await wait_alive(router, name, timeout=90)
+
+
+async def test_stop_halts_the_reaching_arm_at_once_and_reports_stopped(router: Bus, actors: ActorProcesses) -> None:
+    statuses = router.subscribe("exec/status", capacity=256)
+    joints = router.subscribe("sensor/joint_state", latest_only=True)
+    cup = router.subscribe("percept/object/cup", latest_only=True)
+    await start(router, actors)
+    async with asyncio.timeout(60):  # the executor started the tracker on the cup
+        while (await cup.get()).decode(ObjectPose).state == "lost":
+            pass
+    router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=1, name="reach_grasp", args=("rarm", "cup", "table")))
+    running = await next_status(statuses, 1, ("running",))
+    assert running.name == "reach_grasp"
+    await asyncio.sleep(1.2)  # the arm is on its way to the pre-grasp pose
+    t0, before = await arm_positions(joints)
+    await asyncio.sleep(0.2)
+    t1, moving = await arm_positions(joints)
+    speed = float(np.max(np.abs(moving - before)) / max(t1 - t0, 1e-3))
+    assert speed > 0.05, f"the arm was not moving before the stop ({speed:.3f} rad/s)"
+    sent = time.monotonic()
+    router.put("exec/stop", StopCommand(stamp=wall_stamp(), reason="test: on-condition violated"))
+    stopped = await next_status(statuses, 1, ("stopped", "succeeded", "failed"), timeout=10)
+    reported_after = time.monotonic() - sent
+    assert stopped.state == "stopped", stopped.detail
+    assert "arms held" in stopped.detail
+    assert stopped.t_planning_s > 0 and stopped.t_execution_s > 0  # P/M/E so far
+    await asyncio.sleep(0.3)  # the hold takes the arm back to where it was when the stop came
+    _, held = await arm_positions(joints)
+    await asyncio.sleep(1.0)
+    _, later = await arm_positions(joints)
+    drift = float(np.max(np.abs(later - held)))
+    print(json.dumps({"stop_reported_after_ms": round(reported_after * 1e3, 1), "speed_before_rad_s": round(speed, 3),
+                      "drift_after_stop_rad": round(drift, 4), "detail": stopped.detail}))
+    assert drift < 0.02, f"the arm kept moving after the stop: {drift:.3f} rad in 1 s"
+    # nothing else runs: no late success for the stopped action
+    with pytest.raises(TimeoutError):
+        await next_status(statuses, 1, ("succeeded", "failed"), timeout=1.5)
+
+
+async def test_actions_it_cannot_carry_out_fail_clearly_and_nothing_moves(router: Bus, actors: ActorProcesses) -> None:
+    statuses = router.subscribe("exec/status", capacity=256)
+    joints = router.subscribe("sensor/joint_state", latest_only=True)
+    await start(router, actors)
+    await asyncio.sleep(1.5)  # the head has turned to the table
+    _, before = await arm_positions(joints)
+    for seq, name, args, fragment in ((1, "juggle", ("larm",), "unknown action 'juggle'"),
+                                      (2, "reach_grasp", ("larm", "teapot", "table"), "'teapot' is not a known item"),
+                                      (3, "pour", ("rarm", "rarm", "plastic_bottle", "cup"), "two different arms")):
+        router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=seq, name=name, args=args))
+        status = await next_status(statuses, seq, ("failed", "succeeded"))
+        assert status.state == "failed" and fragment in status.detail, status.detail
+    _, after = await arm_positions(joints)
+    assert float(np.max(np.abs(after - before))) < 0.02
