@@ -101,8 +101,9 @@ class ExecutorActor(Actor):
         "settle_lift_m": 0.012,
         "withdraw_m": 0.10,
         "pregrasp_m": 0.10,
-        "corrections": 0,
-        "correct_below_m": 0.008,
+        "corrections": 2,
+        "correct_below_m": 0.015,
+        "compensation": 0.0,
         "pour_spot": [0.46, -0.04, 0.88],
         "pour_clearance_m": 0.02,
         "pour_hold_s": 1.5,
@@ -121,6 +122,8 @@ class ExecutorActor(Actor):
         self.base: PoseStamped | None = None
         self.poses: dict[str, tuple[float, ObjectPose]] = {}
         self.picked_from: dict[str, np.ndarray] = {}
+        self.hold_offsets: dict[str, np.ndarray] = {}
+        self.hold_rotations: dict[str, np.ndarray] = {}
         self.current: asyncio.Task[None] | None = None
         self.current_cmd: ActionCommand | None = None
         self.current_clock: PmeClock | None = None
@@ -282,6 +285,28 @@ class ExecutorActor(Actor):
                 await asyncio.sleep(0.02)
             return np.asarray(pose.pose.position, dtype=float)
 
+    async def _retrack(self, item: str, side: str) -> None:
+        """Restart the tracker on a held item at the pose the hand puts it (the tool pose plus the
+        offset seen at the grasp): a held item moves with the hand, and the tracker's Stable state
+        does not always wake for it."""
+        offset = self.hold_offsets.get(item)
+        if offset is None:
+            return
+        tool = self._tool(side)
+        centre = tool[:3, 3] + tool[:3, :3] @ offset
+        tilt = Rotation.from_matrix(tool[:3, :3] @ self.hold_rotations[item]).as_euler("xyz")
+        try:
+            await self.request(TRACK, TrackRequest(stamp=wall_stamp(), name=item, options={
+                "initial": [*map(float, centre), *map(float, tilt)]}), timeout=3.0, expected=CommandAck)
+            self.poses.pop(item, None)  # wait for a pose of the new track
+        except BusError as exc:
+            self.log.warning("retrack_failed", item=item, error=str(exc))
+
+    def _remember_hold(self, item: str, side: str, centre: np.ndarray) -> None:
+        tool = self._tool(side)
+        self.hold_offsets[item] = tool[:3, :3].T @ (centre - tool[:3, 3])  # in the tool frame
+        self.hold_rotations[item] = tool[:3, :3].T  # item upright (world axes) seen from the tool
+
     # -- motions -----------------------------------------------------------------------------------
     async def _plan(self, side: str, kind: str, target: np.ndarray, clock: PmeClock, **extra: Any) -> ArmMotionPlan:
         with clock.phase("planning"):
@@ -375,22 +400,27 @@ class ExecutorActor(Actor):
             error = self._tool(side)[:3, 3] - pre[:3, 3]
             if float(np.linalg.norm(error)) < float(self.params["correct_below_m"]):
                 break
-            aim = translated(aim, -error)  # aim off by what is still missing
-            try:
-                plan = await self._plan(side, "reach", aim, clock)
+            aim = translated(aim, -error * float(self.params["compensation"]))  # aim off by what is missing
+            try:  # again from where the hand and the balancing body are now: the IK starts from the real state
+                plan = await self._plan(side, "approach", aim, clock)
             except ActionFailed as exc:
                 self.log.info("correction_skipped", reason=str(exc))
                 break
             await self._move(plan, f"correct-{a.item}-{k}", clock)
         shift = aim[:3, 3] - pre[:3, 3] - (self._tool(side)[:3, 3] - pre[:3, 3])  # the offset that lands the hand
-        # stage 2: in to the grasp, aimed off by the pre-grasp error, still following the item
+        shift = shift * float(self.params["compensation"])
+        self.log.info("pregrasp_error", item=a.item, error_m=np.round(self._tool(side)[:3, 3] - pre[:3, 3], 3).tolist())
+        # stage 2: straight in to the grasp; no more following: near the hand, an item that moves is
+        # one the fingers push, and chasing it pushes it further
         _, centre, replans = await self._follow(
             a, side, lambda c: translated(grasp, c + offset - grasp[:3, 3] + shift),
-            "grasp", clock, feedback, centre, replans)
+            "grasp", clock, FeedbackParams(feedback.threshold_m, replans, feedback.period_s), centre, replans)
         miss = float(np.linalg.norm(self._tool(side)[:3, 3] - (centre + offset)))
         await self._grip(side, True, clock)
+        self._remember_hold(a.item, side, await self._item(a.item, clock))
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)
         await self._move(plan, f"settle-{a.item}", clock)
+        await self._retrack(a.item, side)
         return (f"grasped {a.item} with the {side} hand at {np.round(centre, 3).tolist()} (hand {miss * 1e3:.0f} mm "
                 f"from the grasp point) after {replans} re-plans")
 
@@ -399,6 +429,7 @@ class ExecutorActor(Actor):
         self.picked_from[a.item] = await self._item(a.item, clock)
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["lift_m"])), clock)
         await self._move(plan, f"pick-{a.item}", clock)
+        await self._retrack(a.item, side)
         return f"lifted {a.item} by {self.params['lift_m']} m"
 
     async def _reach_put(self, a: ReachPut, clock: PmeClock) -> str:
@@ -430,20 +461,24 @@ class ExecutorActor(Actor):
         placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot, clearance)
         plan = await self._plan(hold_side, "reach", placed.hold_tool, clock)
         await self._move(plan, f"pour-hold-{a.to_item}", clock)
+        await self._retrack(a.to_item, hold_side)
         # the cup is where it is now, not where it was sent: place the bottle over the tracked cup
         cup = await self._item(a.to_item, clock)
         bottle = await self._item(a.from_item, clock)
         placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, cup, clearance)
         plan = await self._plan(pour_side, "reach", placed.pour_tool, clock)
         await self._move(plan, f"pour-above-{a.to_item}", clock)
+        await self._retrack(a.from_item, pour_side)
         upright = self._tool(pour_side)
         spout = (await self._item(a.from_item, clock)) + np.array([0.0, 0.0, source.half_height_m])
         tilt_axis = [1.0, 0.0, 0.0] if pour_side == "left" else [-1.0, 0.0, 0.0]  # the top leans toward the other hand
         plan = await self._plan(pour_side, "pour", translated(upright, spout - upright[:3, 3]), clock, tilt_axis=tilt_axis)
         await self._move(plan, f"pour-tilt-{a.from_item}", clock)
+        await self._retrack(a.from_item, pour_side)
         await self._wait_until(self._sim_time() + float(self.params["pour_hold_s"]), clock)
         plan = await self._plan(pour_side, "reach", upright, clock)
         await self._move(plan, f"pour-back-{a.from_item}", clock)
+        await self._retrack(a.from_item, pour_side)
         return f"poured {a.from_item} into {a.to_item} over {np.round(cup, 3).tolist()}"
 
 

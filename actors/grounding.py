@@ -44,12 +44,14 @@ class GroundingActor(Actor):
         "confirm": 2,
         "z_tolerance_m": 0.03,
         "pour_change_n": 1.0,
+        "hold_distance_m": 0.15,
     }
 
     async def setup(self) -> None:
         model = load_task((PDDL_DIR / self.params["domain"]).read_text(), (PDDL_DIR / self.params["problem"]).read_text())
         self.atoms = model.all_atoms()
-        rules = RuleParams(z_tolerance_m=float(self.params["z_tolerance_m"]), pour_change_n=float(self.params["pour_change_n"]))
+        rules = RuleParams(z_tolerance_m=float(self.params["z_tolerance_m"]), pour_change_n=float(self.params["pour_change_n"]),
+                           hold_distance_m=float(self.params["hold_distance_m"]))
         self.grounder = SymbolGrounder(tea_world(), self.atoms, model.init, rules, int(self.params["confirm"]))
         self.robot = await self.run_blocking(load_talos)
         self.items: dict[str, ItemObservation] = {}
