@@ -68,6 +68,7 @@ def test_tracks_the_sim_bottle_lifted_and_put_back() -> None:
     rest_z = w.truth().objects["plastic_bottle"].position[2]
     up_at, down_at, n_frames = 40, 90, 145
     lowering = False
+    landed_at = n_frames
     pos_err, tilt_err, states, times, particles, heights = [], [], [], [], [], []
     for k in range(n_frames):
         if up_at <= k < up_at + LIFT_FRAMES:
@@ -82,6 +83,7 @@ def test_tracks_the_sim_bottle_lifted_and_put_back() -> None:
                 w.disturb("lift", object="plastic_bottle", height=CATCH_M, duration=HOLD_S)  # caught
             else:
                 lowering = False  # it is on the table again
+                landed_at = k + 1
         xyz, rgb, origin = cloud_in_base(w.depth_camera())  # origin: the camera in base_link
         e = tracker.update(xyz, rgb, w.time, frame="base_link", viewpoint=origin)
         truth = truth_in_base(w, "plastic_bottle")
@@ -98,10 +100,13 @@ def test_tracks_the_sim_bottle_lifted_and_put_back() -> None:
     times_a = np.array(times)
     held = np.r_[False, stable[1:] & stable[:-1]]  # Stable frames after the one that entered Stable
     ok = slice(15, None)
+    stops = (up_at + LIFT_FRAMES, landed_at)  # first still frames: held in the air, back on the table
+    settle = [next(k for k in range(m, n_frames) if stable[k]) - m for m in stops]
     print(f"\nsim bottle lift: rms {np.sqrt(np.mean(pos_err_a[ok] ** 2)) * 1e3:.2f} mm, max {pos_err_a[ok].max() * 1e3:.2f} mm,"
           f" tilt rms {np.sqrt(np.mean(tilt_a[ok] ** 2)):.2f} deg, max {tilt_a[ok].max():.2f} deg,"
           f" lifted {h.max() * 1e3:.0f} mm, stable share {stable.mean():.2f},"
           f" resume up {frames_to_resume(states, up_at)} down {frames_to_resume(states, down_at)} frames,"
+          f" Stable {settle[0]} and {settle[1]} frames after it stops (landed at {landed_at}),"
           f" particles {np.mean(np.array(particles)[~stable]):.0f},"
           f" compute ms median held stable {np.median(times_a[held]) * 1e3:.2f} tracking {np.median(times_a[~stable]) * 1e3:.2f}")
     assert h[up_at + LIFT_FRAMES - 1] > 0.075 and abs(h[-1]) < 0.002  # the scenario did lift and put back
@@ -109,9 +114,9 @@ def test_tracks_the_sim_bottle_lifted_and_put_back() -> None:
     assert pos_err_a[ok].max() < 0.015
     assert np.sqrt(np.mean(tilt_a[ok] ** 2)) < 3.0
     assert all(s is not TrackState.LOST for s in states)
-    # Stable in each still phase: on the table, held in the air, back on the table
-    for still in (slice(15, up_at), slice(up_at + LIFT_FRAMES, down_at), slice(down_at + 25, n_frames)):
-        assert stable[still].any()
-    assert stable[up_at - 1] and stable[down_at - 1]  # still before each move
+    assert stable[15:up_at].any() and stable[up_at - 1]  # Stable on the table before the lift
+    assert landed_at < n_frames - 30  # the scenario put it back in time to see it still
+    assert max(settle) <= 25  # Stable soon after each stop, and held until the next move
+    assert stable[stops[0] + settle[0]:down_at].all() and stable[stops[1] + settle[1]:].all()
     assert (np.array(particles)[held] == 0).all()  # held Stable frames run no filter
     assert frames_to_resume(states, up_at) <= 3 and frames_to_resume(states, down_at) <= 3
