@@ -172,3 +172,24 @@ def test_monitor_stops_on_the_cable_at_the_breakpoint(cable_x):
     tilted = [s for s in seen if s.normal_error_rad > 0.01]
     assert tilted and abs(tilted[0].planned_position[0] - 0.6) < 0.01  # the sole landing on the cable
     assert seen[-1] is tilted[0]  # no step after the one that saw the cable
+
+
+def test_world_trajectory_and_gripper_commands_while_walking():
+    """The robot interface of SimWorld (command_trajectory, gripper, stop) works on top of the
+    walking controller: the CoM IK sees the arms where they are."""
+    world = make_world("flat", seed=11)
+    ctrl = attach(world)
+    world.run(0.5)
+    ctrl.walk(patterns.straight(1.2))
+    world.run(1.5)
+    joints = ["arm_left_1_joint", "arm_left_2_joint", "arm_left_4_joint"]
+    end = world.command_trajectory(joints, [1.5, 3.0], [[0.6, 0.6, -1.2], [0.3, 0.3, -1.8]])
+    world.gripper("left", close=True)
+    world.run(end - world.time + 0.2)
+    world.stop()  # reaches the walking controller: stops at the next breakpoint
+    fell, _ = run_until_standing(world, ctrl, 8.0)
+    assert not fell
+    assert ctrl.standing
+    q = world.proprio().q
+    idx = [talos.ACTUATED_JOINTS.index(j) for j in joints]
+    np.testing.assert_allclose(q[idx], [0.3, 0.3, -1.8], atol=0.05)
