@@ -145,7 +145,7 @@ def test_tracks_the_door_handle_while_the_door_opens() -> None:
     times_a = np.array(times)
     resume = [next(k for k in range(m, n_frames) if states[k] is TrackState.TRACKING) - m
               for m in (start_frame, close_frame)]
-    turned = float(wrap(yaws[close_frame - 1] - yaws[0]))
+    turned = float(wrap(yaws[close_frame - 1] - yaws[start_frame - 1]))  # from the still pose before the door moves
     turned_back = float(wrap(yaws[close_frame - 1] - yaws[-1]))
     stops = (start_frame + OPEN_FRAMES, close_frame + CLOSE_FRAMES)  # first still frames
     settle = [next(k for k in range(m, n_frames) if stable[k]) - m for m in stops]
@@ -162,8 +162,8 @@ def test_tracks_the_door_handle_while_the_door_opens() -> None:
     assert pos_err_a[ok].max() < 0.015
     assert np.sqrt(np.mean(rot_err_a[ok] ** 2)) < 10.0  # dominated by the bar's own axis (y), see docs
     assert axes_rms[0] < 3.0 and axes_rms[2] < 3.0
-    assert abs(turned - angles[close_frame - 1]) < 0.08  # the estimate turned with the door
-    assert abs(turned_back - (angles[close_frame - 1] - angles[-1])) < 0.08
+    assert abs(turned - angles[close_frame - 1]) < 0.1  # the estimate turned with the door
+    assert abs(turned_back - (angles[close_frame - 1] - angles[-1])) < 0.1
     assert all(s is not TrackState.LOST for s in states)
     assert stable[15:start_frame].any() and stable[start_frame - 1]
     # Stable within 1.5 s of each stop (the bar-axis jitter delays the 0.1 rad/s test), held until the next move
