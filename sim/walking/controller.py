@@ -111,6 +111,7 @@ class WalkingController:
         self._switches_seen = 0
         self._last_t: float | None = None
         self._walk_steps: dict[int, list[Footstep]] = {}
+        self._deferred_params: WalkingParams | None = None
         self._conform: dict[str, tuple[np.ndarray, float, float]] = {}
         self._plan_map: tuple[float, np.ndarray] = (0.0, np.zeros(2))
         self._q_prev: np.ndarray | None = None
@@ -143,7 +144,9 @@ class WalkingController:
             self._pending.append(("stop", None))
 
     def set_params(self, params: WalkingParams) -> None:
-        """New walking parameters (step duration, double-support ratio...), used from the next walk."""
+        """New walking parameters (step duration, double-support ratio, CoM height...): applied as
+        soon as the robot stands (the CoM height moves there over HEIGHT_RAMP_S), so a walk
+        started after this call uses them."""
         if not isinstance(params, WalkingParams):
             raise BadCommand("set_params takes a WalkingParams")
         with self._lock:
@@ -278,6 +281,19 @@ class WalkingController:
         self._posture[[_J[j] for s in ("left", "right") for j in talos.LEG_JOINTS[s]]] = 0.0
         self._last_landing_index = None
 
+    def _switch_params(self, params: WalkingParams, t: float) -> None:
+        """New parameters while standing: preview gains for the new CoM height, and the CoM
+        height moved there smoothly (HEIGHT_RAMP_S)."""
+        assert self._schedule is not None and self._servo is not None
+        current = self._com_reference(t)[2] - self._schedule.ground_height(t, 0.5 * self.params.step_duration_s)
+        self.params = params
+        self._servo.gains = self._gains_for(params)
+        self._height0 = float(current)
+        self._height_t0 = t
+        self._schedule.params = params
+        self._damping.gain = params.foot_damping_gain
+        self._damping.time_constant_s = params.foot_damping_time_s
+
     def _gains_for(self, params: WalkingParams) -> PreviewGains:
         key = (params.pg_dt_s, params.com_height_m, params.preview_s)
         if key not in self._gains:
@@ -291,19 +307,16 @@ class WalkingController:
         for kind, arg in pending:
             if kind == "walk":
                 walk_id, steps = arg  # type: ignore[misc]
-                if self.standing:
-                    self._schedule.params = self.params
+                if self.standing and self._deferred_params is not None:
+                    self._switch_params(self._deferred_params, t)
+                    self._deferred_params = None
                 self._walk_steps = {walk_id: steps}
                 self._schedule.replace_steps(t, [self._to_plan(fs) for fs in steps], walk_id)
             elif kind == "stop":
                 self._schedule.stop(t)
                 self._walk_steps = {}  # nothing left to re-plan after a landing
             elif kind == "params":
-                self.params = arg  # type: ignore[assignment]
-                self._damping.gain = self.params.foot_damping_gain
-                self._damping.time_constant_s = self.params.foot_damping_time_s
-                if self.standing:
-                    self._schedule.params = self.params
+                self._deferred_params = arg  # type: ignore[assignment]  # applied when standing
             elif kind == "trajectory":
                 traj: JointTrajectory = arg  # type: ignore[assignment]
                 self._trajectories = [(tr, t0) for tr, t0 in self._trajectories
@@ -312,6 +325,9 @@ class WalkingController:
             elif kind == "gripper":
                 side, value = arg  # type: ignore[misc]
                 self._posture[_J[talos.GRIPPER_JOINTS[side]]] = value
+        if self._deferred_params is not None and self.standing:
+            self._switch_params(self._deferred_params, t)
+            self._deferred_params = None
 
     def _to_plan(self, fs: Footstep) -> Footstep:
         """A footstep given in the odometry frame, expressed in the plan frame."""
@@ -555,6 +571,7 @@ class WalkingController:
             return
         moved = [self._to_plan(fs) for fs in rest]
         self._schedule.replace_steps(t, moved, phase.walk_id, first_index=phase.step_index + 1)
+
 
 def _mean_yaw(r1: np.ndarray, r2: np.ndarray) -> float:
     a, b = yaw_of(r1), yaw_of(r2)

@@ -193,3 +193,19 @@ def test_world_trajectory_and_gripper_commands_while_walking():
     q = world.proprio().q
     idx = [talos.ACTUATED_JOINTS.index(j) for j in joints]
     np.testing.assert_allclose(q[idx], [0.3, 0.3, -1.8], atol=0.05)
+
+
+def test_params_switched_at_run_time_then_stairs():
+    """The execution-speed knob at run time: default params, then the terrain parameters set while
+    standing (lower CoM, slower steps), then the stairs."""
+    world = make_world("stairs", seed=12)
+    ctrl = attach(world)
+    world.run(0.5)
+    ctrl.set_params(TERRAIN_PARAMS)
+    world.run(1.5)
+    assert ctrl.com_reference[2] == pytest.approx(TERRAIN_PARAMS.com_height_m + ctrl.clearance, abs=0.01)
+    ctrl.walk(stairs_footsteps())
+    fell, _ = run_until_standing(world, ctrl, 40.0)
+    assert not fell
+    singles = [e for e in ctrl.phase_log if e.kind == SINGLE]
+    assert len(singles) == 10
