@@ -121,6 +121,7 @@ class ExecutorActor(Actor):
         self.joints: JointState | None = None
         self.base: PoseStamped | None = None
         self.poses: dict[str, tuple[float, ObjectPose]] = {}
+        self.last_poses: dict[str, tuple[float, ObjectPose]] = {}
         self.picked_from: dict[str, np.ndarray] = {}
         self.hold_offsets: dict[str, np.ndarray] = {}
         self.hold_rotations: dict[str, np.ndarray] = {}
@@ -144,7 +145,7 @@ class ExecutorActor(Actor):
         self.base = base
 
     def _on_object(self, pose: ObjectPose) -> None:
-        self.poses[pose.name] = (time.monotonic(), pose)
+        self.poses[pose.name] = self.last_poses[pose.name] = (time.monotonic(), pose)
 
     async def _start_perception(self) -> None:
         """Look at the table and start the trackers; retries until the sim and tracker answer."""
@@ -274,6 +275,14 @@ class ExecutorActor(Actor):
             return None
         return seen[1]
 
+    def _last_known(self, name: str) -> np.ndarray:
+        """The last tracked centre of `name` [m] whatever its state (a held item is often "lost":
+        the hand hides it); raises ActionFailed when it was never tracked."""
+        seen = self.poses.get(name) or self.last_poses.get(name)
+        if seen is None:
+            raise ActionFailed(f"{name!r} was never tracked")
+        return np.asarray(seen[1].pose.position, dtype=float)
+
     async def _item(self, name: str, clock: PmeClock) -> np.ndarray:
         """The latest tracked centre of `name` [m]; waits (perception time) for a fresh one."""
         with clock.phase("perception"):
@@ -284,6 +293,18 @@ class ExecutorActor(Actor):
                                        f"{self.params['perception_timeout_s']} s")
                 await asyncio.sleep(0.02)
             return np.asarray(pose.pose.position, dtype=float)
+
+    def _held(self, item: str, side: str) -> np.ndarray:
+        """Where a held item's centre is [m]: its tracked pose when fresh and not lost, else the
+        hand's pose plus the offset seen at the grasp (the hand hides much of a held item)."""
+        pose = self._latest(item)
+        if pose is not None:
+            return np.asarray(pose.pose.position, dtype=float)
+        offset = self.hold_offsets.get(item)
+        if offset is None:
+            return self._last_known(item)
+        tool = self._tool(side)
+        return tool[:3, 3] + tool[:3, :3] @ offset
 
     async def _retrack(self, item: str, side: str) -> None:
         """Restart the tracker on a held item at the pose the hand puts it (the tool pose plus the
@@ -417,7 +438,7 @@ class ExecutorActor(Actor):
             "grasp", clock, FeedbackParams(feedback.threshold_m, replans, feedback.period_s), centre, replans)
         miss = float(np.linalg.norm(self._tool(side)[:3, 3] - (centre + offset)))
         await self._grip(side, True, clock)
-        self._remember_hold(a.item, side, await self._item(a.item, clock))
+        self._remember_hold(a.item, side, centre)  # the hand now hides much of the item from the camera
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)
         await self._move(plan, f"settle-{a.item}", clock)
         await self._retrack(a.item, side)
@@ -426,7 +447,7 @@ class ExecutorActor(Actor):
 
     async def _pick(self, a: Pick, clock: PmeClock) -> str:
         side = ARM_SIDES[a.arm]
-        self.picked_from[a.item] = await self._item(a.item, clock)
+        self.picked_from[a.item] = self._last_known(a.item)
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["lift_m"])), clock)
         await self._move(plan, f"pick-{a.item}", clock)
         await self._retrack(a.item, side)
@@ -434,7 +455,7 @@ class ExecutorActor(Actor):
 
     async def _reach_put(self, a: ReachPut, clock: PmeClock) -> str:
         side, item = ARM_SIDES[a.arm], ITEMS[a.item]
-        centre = await self._item(a.item, clock)
+        centre = self._held(a.item, side)
         support = self.world.supports[a.support]
         goal = self.picked_from.get(a.item, centre).copy()
         goal[2] = support.top_z + item.half_height_m + 0.005
@@ -456,21 +477,19 @@ class ExecutorActor(Actor):
         source, target = ITEMS[a.from_item], ITEMS[a.to_item]
         spot = np.asarray(self.params["pour_spot"], dtype=float)
         clearance = float(self.params["pour_clearance_m"])
-        cup = await self._item(a.to_item, clock)
-        bottle = await self._item(a.from_item, clock)
+        cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
         placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot, clearance)
         plan = await self._plan(hold_side, "reach", placed.hold_tool, clock)
         await self._move(plan, f"pour-hold-{a.to_item}", clock)
         await self._retrack(a.to_item, hold_side)
         # the cup is where it is now, not where it was sent: place the bottle over the tracked cup
-        cup = await self._item(a.to_item, clock)
-        bottle = await self._item(a.from_item, clock)
+        cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
         placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, cup, clearance)
         plan = await self._plan(pour_side, "reach", placed.pour_tool, clock)
         await self._move(plan, f"pour-above-{a.to_item}", clock)
         await self._retrack(a.from_item, pour_side)
         upright = self._tool(pour_side)
-        spout = (await self._item(a.from_item, clock)) + np.array([0.0, 0.0, source.half_height_m])
+        spout = self._held(a.from_item, pour_side) + np.array([0.0, 0.0, source.half_height_m])
         tilt_axis = [1.0, 0.0, 0.0] if pour_side == "left" else [-1.0, 0.0, 0.0]  # the top leans toward the other hand
         plan = await self._plan(pour_side, "pour", translated(upright, spout - upright[:3, 3]), clock, tilt_axis=tilt_axis)
         await self._move(plan, f"pour-tilt-{a.from_item}", clock)

@@ -45,13 +45,15 @@ class GroundingActor(Actor):
         "z_tolerance_m": 0.03,
         "pour_change_n": 1.0,
         "hold_distance_m": 0.15,
+        "closed_fraction": 0.5,
     }
 
     async def setup(self) -> None:
         model = load_task((PDDL_DIR / self.params["domain"]).read_text(), (PDDL_DIR / self.params["problem"]).read_text())
         self.atoms = model.all_atoms()
         rules = RuleParams(z_tolerance_m=float(self.params["z_tolerance_m"]), pour_change_n=float(self.params["pour_change_n"]),
-                           hold_distance_m=float(self.params["hold_distance_m"]))
+                           hold_distance_m=float(self.params["hold_distance_m"]),
+                           closed_fraction=float(self.params["closed_fraction"]))
         self.grounder = SymbolGrounder(tea_world(), self.atoms, model.init, rules, int(self.params["confirm"]))
         self.robot = await self.run_blocking(load_talos)
         self.items: dict[str, ItemObservation] = {}

@@ -109,9 +109,16 @@ class SymbolGrounder:
                 self._load_at_grasp.setdefault((arm, item), hand.load_n)
             else:
                 self._load_at_grasp.pop((arm, item), None)
+        # a held item the camera does not see (the hand hides it) stays held: its grasp atom is not
+        # evaluated, so the hand is not empty and its load still tells whether it was poured into
+        for atom in self.atoms:
+            if atom.predicate == "grasp" and atom not in out and self._values[atom].value:
+                arm, item = atom.args
+                if arm in grasped and (arm, item) in self._load_at_grasp:
+                    grasped[arm].append(item)
         for atom in self.atoms:
             if atom.predicate == "handempty" and atom.args[0] in obs.hands:
-                # empty = holding none of the items it could see (wrist noise alone never fills it)
+                # empty = holding none of the items (wrist noise alone never fills it)
                 out[atom] = not grasped.get(atom.args[0])
         for atom in self.atoms:
             if atom.predicate != "poured":

@@ -110,3 +110,22 @@ def test_grasp_then_pour_moves_water_from_bottle_to_cup(grounder: SymbolGrounder
         observe(grounder, t, hands=hands(0.3, 5.9))
     state = grounder.state
     assert Atom("poured", ("cup",)) in state and Atom("poured", ("plastic_bottle",)) not in state
+
+
+def test_a_held_item_hidden_by_the_hand_stays_held_and_its_pour_is_still_sensed(grounder: SymbolGrounder) -> None:
+    """The camera loses a held item behind the hand: the grasp, the hand's non-emptiness and the
+    weight rule keep working from the hand alone."""
+    def obs(t: float, load: float, seen: bool) -> None:
+        items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT, seen)}
+        grounder.update(Observation(t, items, {"larm": HandObservation(BOTTLE_AT + [0, 0, 0.5], 0.0, 0.0),
+                                               "rarm": HandObservation(CUP_AT, 1.0, load)}))
+
+    for t in (0.0, 0.1):
+        obs(t, 1.0, True)
+    assert Atom("grasp", ("rarm", "cup")) in grounder.state and Atom("handempty", ("rarm",)) not in grounder.state
+    for t in (0.2, 0.3, 0.4):
+        obs(t, 1.0, False)  # hidden
+    assert Atom("grasp", ("rarm", "cup")) in grounder.state and Atom("handempty", ("rarm",)) not in grounder.state
+    for t in (0.5, 0.6):
+        obs(t, 5.9, False)  # water poured in while hidden
+    assert Atom("poured", ("cup",)) in grounder.state
