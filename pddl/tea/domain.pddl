@@ -5,7 +5,8 @@
 ; Fixes of the thesis' listing (THESIS.md 6.7 [Reading]): reach_grasp takes ?obj; in pour the
 ; first arm holds the poured-from object, so the printed plan (pour larm rarm plastic_bottle cup)
 ; is valid. pour needs both objects lifted off every support, so they are picked first
-; (the thesis' plan, Fig. 6.22).
+; (the thesis' plan, Fig. 6.22). (reachable ?arm ?obj) is a static fact of the scene (the bottle
+; stands on the robot's left, the cup on its right), so the plan uses the arms as the thesis does.
 (define (domain tea)
   (:requirements :strips :typing :negative-preconditions :universal-preconditions :durative-actions)
   (:types arm item support)
@@ -13,7 +14,8 @@
     (on ?obj - item ?sup - support)
     (handempty ?arm - arm)
     (grasp ?arm - arm ?obj - item)
-    (poured ?obj - item))
+    (poured ?obj - item)
+    (reachable ?arm - arm ?obj - item))
 
   (:durative-action reach_grasp
     :parameters (?arm - arm ?obj - item ?from - support)
@@ -21,6 +23,7 @@
     :condition (and (at start (handempty ?arm))
                     (at start (not (grasp ?arm ?obj)))
                     (at start (on ?obj ?from))
+                    (at start (reachable ?arm ?obj))
                     (over all (on ?obj ?from)))
     :effect (and (at end (not (handempty ?arm)))
                  (at end (grasp ?arm ?obj))))

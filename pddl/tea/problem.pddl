@@ -8,5 +8,7 @@
          (on cup table)
          (handempty larm)
          (handempty rarm)
-         (poured plastic_bottle))
+         (poured plastic_bottle)
+         (reachable larm plastic_bottle)
+         (reachable rarm cup))
   (:goal (poured cup)))

@@ -37,18 +37,19 @@ def A(text: str) -> Atom:
 
 def test_model_has_the_thesis_predicates_objects_and_state(tea: TaskModel) -> None:
     assert tea.predicates == {"on": ("item", "support"), "handempty": ("arm",), "grasp": ("arm", "item"),
-                              "poured": ("item",)}
+                              "poured": ("item",), "reachable": ("arm", "item")}
     assert tea.objects_of("arm") == ("larm", "rarm")
     assert tea.init == {A("(on plastic_bottle table)"), A("(on cup table)"), A("(handempty larm)"),
-                        A("(handempty rarm)"), A("(poured plastic_bottle)")}
+                        A("(handempty rarm)"), A("(poured plastic_bottle)"), A("(reachable larm plastic_bottle)"),
+                        A("(reachable rarm cup)")}
     assert [str(g) for g in tea.goal] == ["(poured cup)"]
-    assert len(tea.all_atoms()) == 2 + 2 + 4 + 2  # on: 2 items x 1 support, handempty, grasp, poured
+    assert len(tea.all_atoms()) == 2 + 2 + 4 + 2 + 4  # on: 2 items x 1 support, handempty, grasp, poured, reachable
 
 
 def test_reach_grasp_grounds_to_fig_6_21(tea: TaskModel) -> None:
     action = tea.ground("reach_grasp", ("larm", "plastic_bottle", "table"))
     assert [str(x) for x in action.pre] == ["(handempty larm)", "(not (grasp larm plastic_bottle))",
-                                            "(on plastic_bottle table)"]
+                                            "(on plastic_bottle table)", "(reachable larm plastic_bottle)"]
     assert [str(x) for x in action.on] == ["(on plastic_bottle table)"]
     assert [str(x) for x in action.effect] == ["(not (handempty larm))", "(grasp larm plastic_bottle)"]
     put = tea.ground("reach_put", ("larm", "plastic_bottle", "table"))
@@ -108,7 +109,7 @@ def test_plan_for_poured_cup_is_the_thesis_plan_up_to_arm_naming(tea: TaskModel,
     assert [a.name for a in plan].count("reach_grasp") == 2 and [a.name for a in plan].count("pick") == 2
     assert plan[-1].name == "pour"
     pour_arm, hold_arm, source, target = plan[-1].args
-    assert (source, target) == ("plastic_bottle", "cup") and {pour_arm, hold_arm} == {"larm", "rarm"}
+    assert (pour_arm, hold_arm, source, target) == ("larm", "rarm", "plastic_bottle", "cup")  # as in Fig. 6.22
     for obj in ("plastic_bottle", "cup"):  # Fig. 6.22: each object reached, then picked
         names = [(a.name, a.args[1]) for a in plan if a.name in ("reach_grasp", "pick")]
         assert names.index(("reach_grasp", obj)) < names.index(("pick", obj))
