@@ -98,7 +98,7 @@ class ExecutorActor(Actor):
         "max_replans": 5,
         "feedback_period_s": 0.1,
         "lift_m": 0.10,
-        "settle_lift_m": 0.012,
+        "settle_lift_m": 0.02,
         "withdraw_m": 0.10,
         "pregrasp_m": 0.10,
         "corrections": 2,
@@ -119,6 +119,7 @@ class ExecutorActor(Actor):
         await self.run_blocking(load_ik_model)  # frame_pose's model, built once before serving
         self.world = tea_world()
         self.joints: JointState | None = None
+        self.home: dict[str, float] | None = None
         self.base: PoseStamped | None = None
         self.poses: dict[str, tuple[float, ObjectPose]] = {}
         self.last_poses: dict[str, tuple[float, ObjectPose]] = {}
@@ -140,6 +141,9 @@ class ExecutorActor(Actor):
     # -- inputs ------------------------------------------------------------------------------------
     def _on_joints(self, joints: JointState) -> None:
         self.joints = joints
+        if self.home is None:  # the posture the robot started in: where a stuck arm goes back to
+            index = {n: i for i, n in enumerate(joints.names)}
+            self.home = {n: float(joints.position[index[n]]) for n in HOLD_JOINTS if n in index}
 
     def _on_base(self, base: PoseStamped) -> None:
         self.base = base
@@ -378,7 +382,14 @@ class ExecutorActor(Actor):
         latest tracked pose when it moved beyond the threshold. Returns the target reached for,
         the item centre it was planned for, and the re-plans done."""
         target = target_of(centre)
-        plan = await self._plan(side, "approach", target, clock)
+        try:
+            plan = await self._plan(side, "approach", target, clock)
+        except ActionFailed as exc:
+            if stage != "pregrasp":
+                raise
+            self.log.info("approach_from_home", item=a.item, reason=str(exc))
+            await self._go_home(side, clock)  # the approach from where the arm is passes the body
+            plan = await self._plan(side, "approach", target, clock)
         with clock.phase("execution"):
             ends = await self._send(plan, f"{stage}-{a.item}")
         while self._sim_time() < ends:
@@ -400,6 +411,17 @@ class ExecutorActor(Actor):
                 self.counters["local_replans"] += 1
         await self._wait_until(ends + float(self.params["settle_s"]), clock)
         return target, centre, replans
+
+    async def _go_home(self, side: str, clock: PmeClock) -> None:
+        """Bring the arm (and the torso) back to the start posture, the other arm staying put."""
+        if self.home is None:
+            raise ActionFailed("no start posture known")
+        names = tuple(n for n in self.home if n in talos.TORSO_JOINTS or n in talos.ARM_JOINTS[side])
+        with clock.phase("execution"):
+            ack = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
+                stamp=wall_stamp(), command_id=f"home-{side}", names=names, times_s=np.array([2.0]),
+                positions=np.array([[self.home[n] for n in names]])), timeout=5.0, expected=CommandAck)
+        await self._wait_until(float(ack.ends_at_s or self._sim_time()) + float(self.params["settle_s"]), clock)
 
     async def _reach_grasp(self, a: ReachGrasp, clock: PmeClock) -> str:
         side, item = ARM_SIDES[a.arm], ITEMS[a.item]

@@ -1,7 +1,9 @@
 """The tea task end to end (thesis 6.7): sim, sensors, tracker, grounding, IK, task controller and
 executor as real processes on a real bus. The goal "(poured cup)" is given on task/goal; the task
-must succeed with the thesis' plan (Fig. 6.22: grasp and pick the bottle and the cup, pour), and
-the water must really be in the cup (ground truth, read by the test only).
+must succeed, the executed plan must be Fig. 6.22's (grasp and pick the bottle and the cup,
+pour), no action may fail, and the cup must be held above the table at the end (ground truth,
+read by the test only; masses are not on the bus, so the water is seen only through the
+grounding's (poured cup)).
 
 The system is the one of deploy/systems/tea.toml (without the footstep planner: no walking here).
 """
@@ -46,8 +48,8 @@ pytestmark = [
     pytest.mark.skipif(
         not os.environ.get("HYOKA_TEA_E2E"),
         reason="the tea task does not complete yet (docs/executor.md, 'State'): grasps land 1-7 cm off "
-               "under the walking controller, the tracker loses held items, and the planner's plan is "
-               "the arm-swapped one (left arm to the cup); run with HYOKA_TEA_E2E=1",
+               "under the walking controller and the tracker loses or misplaces held items; run with "
+               "HYOKA_TEA_E2E=1",
     ),
 ]
 
