@@ -107,6 +107,7 @@ class ExecutorActor(Actor):
         "pour_spot": [0.46, -0.04, 0.88],
         "pour_clearance_m": 0.02,
         "pour_hold_s": 1.5,
+        "assist_period_s": 0.5,
         "speed": 0.5,
         "settle_s": 0.3,
         "perception_timeout_s": 5.0,
@@ -125,6 +126,7 @@ class ExecutorActor(Actor):
         self.last_poses: dict[str, tuple[float, ObjectPose]] = {}
         self.picked_from: dict[str, np.ndarray] = {}
         self.hold_offsets: dict[str, np.ndarray] = {}
+        self.holding: dict[str, str] = {}
         self.hold_rotations: dict[str, np.ndarray] = {}
         self.current: asyncio.Task[None] | None = None
         self.current_cmd: ActionCommand | None = None
@@ -361,7 +363,20 @@ class ExecutorActor(Actor):
     async def _move(self, plan: ArmMotionPlan, command_id: str, clock: PmeClock) -> None:
         with clock.phase("execution"):
             ends = await self._send(plan, command_id)
-        await self._wait_until(ends + float(self.params["settle_s"]), clock)
+        assist = self.spawn(self._assist_tracking(), name="assist-tracking") if self.holding else None
+        try:
+            await self._wait_until(ends + float(self.params["settle_s"]), clock)
+        finally:
+            if assist is not None:
+                assist.cancel()
+
+    async def _assist_tracking(self) -> None:
+        """While held items move with the hands, restart their trackers at the hands' poses every
+        `assist_period_s`: the hand hides them and a lone tracker drifts off."""
+        while True:
+            await asyncio.sleep(float(self.params["assist_period_s"]))
+            for item, side in list(self.holding.items()):
+                await self._retrack(item, side)
 
     async def _grip(self, side: str, close: bool, clock: PmeClock) -> None:
         with clock.phase("execution"):
@@ -461,6 +476,7 @@ class ExecutorActor(Actor):
         miss = float(np.linalg.norm(self._tool(side)[:3, 3] - (centre + offset)))
         await self._grip(side, True, clock)
         self._remember_hold(a.item, side, centre)  # the hand now hides much of the item from the camera
+        self.holding[a.item] = side
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)
         await self._move(plan, f"settle-{a.item}", clock)
         await self._retrack(a.item, side)
@@ -488,6 +504,7 @@ class ExecutorActor(Actor):
     async def _release(self, a: Release, clock: PmeClock) -> str:
         side = ARM_SIDES[a.arm]
         await self._grip(side, False, clock)
+        self.holding.pop(a.item, None)
         tool = self._tool(side)
         back = translated(tool, tool[:3, 2] * float(self.params["withdraw_m"]))  # tool +z points back along the approach
         plan = await self._plan(side, "reach", back, clock)
