@@ -123,9 +123,12 @@ class TaskControllerLogic:
 
     effect_timeout_s [s]: how long after an action ends its effects may take to be sensed before
     the controller treats them as not achieved and replans.
+    max_failures [-]: how often the same action may fail from the same grounded state before the
+    controller stops retrying and waits for that state to change (no busy retry loop).
     """
 
     effect_timeout_s: float = 3.0
+    max_failures: int = 3
     phase: Phase = Phase.IDLE
     goal_id: str = ""
     goal: tuple[Literal, ...] = ()
@@ -138,6 +141,7 @@ class TaskControllerLogic:
     verify_deadline: float = 0.0
     pending_cause: str = ""
     history: list[str] = field(default_factory=list)
+    failures: dict[tuple[str, frozenset[Atom]], int] = field(default_factory=dict)
 
     @property
     def current(self) -> GroundAction | None:
@@ -208,7 +212,17 @@ class TaskControllerLogic:
         if self.phase == Phase.STOPPING:
             return self._on_stopped()
         if not event.ok:
-            return self._replan(f"{self.plan[self.index]} failed: {event.detail}")
+            action = self.plan[self.index]
+            key = (str(action), self.state)
+            self.failures[key] = self.failures.get(key, 0) + 1
+            if self.failures[key] >= self.max_failures:
+                self.phase = Phase.WAITING
+                self.planned_from = self.state
+                detail = (f"{action} failed {self.failures[key]} times from this state ({event.detail}); "
+                          "waiting for the grounded state to change")
+                self.history.append(f"give up: {detail}")
+                return [Report(self.goal_id, Phase.WAITING, detail)]
+            return self._replan(f"{action} failed: {event.detail}")
         self.phase = Phase.VERIFYING
         self.verify_deadline = event.time_s + self.effect_timeout_s
         return self._verify(event.time_s)

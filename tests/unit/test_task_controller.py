@@ -206,3 +206,23 @@ def test_invariants_under_random_disturbances(tea, planner, script) -> None:  # 
             if last_stop > last_dispatch:
                 assert any(isinstance(c, RequestPlan) for c in world.log[last_stop:i])
             last_dispatch = i
+
+
+def test_an_action_failing_again_and_again_is_not_retried_forever(tea, planner) -> None:  # type: ignore[no-untyped-def]
+    world = SymbolicWorld(tea, planner)
+    world.sense()
+    world.feed(GoalGiven("g", tea.goal, 0.0))
+    for attempt in range(10):
+        if world.running is None:
+            break
+        seq, world.running = world.running.seq, None
+        world.feed(ActionFinished(seq, False, "IK infeasible", float(attempt)))
+    assert world.logic.phase == Phase.WAITING
+    assert len(world.dispatched) == 3  # max_failures attempts from the same state, then it waits
+    world.sense()  # same state: still waiting
+    assert world.running is None
+    requests_before = sum(isinstance(c, RequestPlan) for c in world.log)
+    world.state = world.state - {Atom("on", ("cup", "table"))}  # something changed in the world
+    world.sense()
+    replans = [c for c in world.log if isinstance(c, RequestPlan)][requests_before:]
+    assert replans and "state changed" in replans[0].cause
