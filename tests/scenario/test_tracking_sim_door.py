@@ -25,6 +25,7 @@ from domain.tracking.planes import PlaneQuery, choose_plane, segment_planes
 from domain.tracking.rotation import euler_to_matrix, matrix_to_euler
 from domain.tracking.rotation import wrap_angle as wrap
 from domain.tracking.shapes import Box, Cylinder, Paint
+from tests.scenario.sim_views import cloud_in_base, truth_in_base
 
 mujoco = pytest.importorskip("mujoco")
 sim_world = pytest.importorskip("sim.world")
@@ -72,16 +73,6 @@ def handle_shapes() -> tuple[list, np.ndarray]:
         elif g.kind == "cylinder":
             shapes.append(Cylinder(g.size[0], g.size[1], paint, pose))
     return shapes, face
-
-
-def cloud_in_base(img) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    t = img.camera_in_base
-    return (img.points.astype(np.float64) @ t[:3, :3].T + t[:3, 3]).astype(np.float32), img.colors, t
-
-
-def truth_in_base(world, name: str) -> np.ndarray:
-    tr = world.truth()
-    return np.linalg.inv(tr.base.matrix()) @ tr.objects[name].matrix()
 
 
 def first_view_pose(xyz: np.ndarray, camera: np.ndarray, face: np.ndarray) -> np.ndarray:

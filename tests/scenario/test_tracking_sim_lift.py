@@ -18,11 +18,9 @@ import os
 import numpy as np
 import pytest
 
-from domain.tracking import ObjectTracker, TrackerParams, TrackState, reference_from_shapes
-from domain.tracking.cluster import reference_from_first_view
-from domain.tracking.planes import PlaneQuery, choose_plane, segment_planes
+from domain.tracking import TrackState
 from domain.tracking.rotation import euler_to_matrix
-from domain.tracking.shapes import Cylinder, Paint
+from tests.scenario.sim_views import bottle_tracker_at_table, cloud_in_base, truth_in_base
 
 sim_world = pytest.importorskip("sim.world")
 catalog = pytest.importorskip("sim.scenes.catalog")
@@ -35,16 +33,6 @@ HOLD_S = 60.0  # a lift holds longer than the scenario lasts; the next disturban
 CATCH_M = 1e-6  # the tiny lift that catches the falling bottle where it is
 
 
-def cloud_in_base(img) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    t = img.camera_in_base
-    return (img.points.astype(np.float64) @ t[:3, :3].T + t[:3, 3]).astype(np.float32), img.colors, t[:3, 3]
-
-
-def truth_in_base(world, name: str) -> np.ndarray:
-    tr = world.truth()
-    return np.linalg.inv(tr.base.matrix()) @ tr.objects[name].matrix()
-
-
 def frames_to_resume(states: list[TrackState], moved: int) -> int:
     """Frames from the first moved frame until the tracker reports Tracking (0: at once)."""
     return next(k for k in range(moved, len(states)) if states[k] is TrackState.TRACKING) - moved
@@ -52,19 +40,7 @@ def frames_to_resume(states: list[TrackState], moved: int) -> int:
 
 @pytest.mark.slow
 def test_tracks_the_sim_bottle_lifted_and_put_back() -> None:
-    w = sim_world.SimWorld("table", seed=SEED, robot_start=(-0.4, 0.0, 0.0))
-    end = w.command_trajectory(["head_1_joint", "head_2_joint"], [1.0], [[0.75, 0.24]])
-    while w.time < end + 0.2:
-        w.step(50)
-    xyz, rgb, _ = cloud_in_base(w.depth_camera())
-    top = choose_plane(segment_planes(xyz), PlaneQuery(direction=(0, 0, 1), area=0.66))
-    _, pose0 = reference_from_first_view(xyz, rgb, top, name="plastic_bottle")
-    cyan = (0.2, 0.8, 0.9)  # the bottle geom's rgba in the scene catalog (object geometry)
-    ref = reference_from_shapes(
-        (Cylinder(catalog.BOTTLE_RADIUS_M, catalog.BOTTLE_HALF_HEIGHT_M, Paint(cyan)),), 0.004, "bottle"
-    )
-    tracker = ObjectTracker(ref, pose0, TrackerParams(), np.random.default_rng(SEED), frame="base_link",
-                            initial_spread=np.array([0.015, 0.015, 0.015, 0.05, 0.05, 0.05]))
+    w, tracker, pose0 = bottle_tracker_at_table(SEED)
     rest_z = w.truth().objects["plastic_bottle"].position[2]
     up_at, down_at, n_frames = 40, 90, 145
     lowering = False
@@ -84,7 +60,8 @@ def test_tracks_the_sim_bottle_lifted_and_put_back() -> None:
             else:
                 lowering = False  # it is on the table again
                 landed_at = k + 1
-        xyz, rgb, origin = cloud_in_base(w.depth_camera())  # origin: the camera in base_link
+        xyz, rgb, camera = cloud_in_base(w.depth_camera())
+        origin = camera[:3, 3]
         e = tracker.update(xyz, rgb, w.time, frame="base_link", viewpoint=origin)
         truth = truth_in_base(w, "plastic_bottle")
         pos_err.append(np.linalg.norm(e.pose[:3] - truth[:3, 3]))
