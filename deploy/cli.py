@@ -135,10 +135,7 @@ async def cmd_goal(args: argparse.Namespace) -> int:
 
 async def cmd_disturb(args: argparse.Namespace) -> int:
     disturbance = Disturbance(stamp=wall_stamp(), kind=args.kind, args=parse_assignments(args.args))
-    async with Bus(client_config(args)) as bus:
-        reply = await bus.request(K.SIM_DISTURB, disturbance, timeout=args.timeout)
-    print(json.dumps(to_plain(reply)))
-    return 0
+    return await ask(args, K.SIM_DISTURB, disturbance)
 
 
 async def cmd_param(args: argparse.Namespace) -> int:
@@ -212,11 +209,16 @@ async def cmd_walk(args: argparse.Namespace) -> int:
     return 0
 
 
-async def cmd_stop(args: argparse.Namespace) -> int:
+async def ask(args: argparse.Namespace, topic: str, msg: Any) -> int:
+    """Send one request, print the reply as JSON; errors surface as BusError/RequestError (exit 2)."""
     async with Bus(client_config(args)) as bus:
-        ack = await bus.request(K.ROBOT_STOP, StopCommand(stamp=wall_stamp(), reason=args.reason), timeout=args.timeout)
-    print(json.dumps(to_plain(ack)))
+        reply = await bus.request(topic, msg, timeout=args.timeout)
+    print(json.dumps(to_plain(reply)))
     return 0
+
+
+async def cmd_stop(args: argparse.Namespace) -> int:
+    return await ask(args, K.ROBOT_STOP, StopCommand(stamp=wall_stamp(), reason=args.reason))
 
 
 async def cmd_joints(args: argparse.Namespace) -> int:
@@ -228,19 +230,13 @@ async def cmd_joints(args: argparse.Namespace) -> int:
         raise DeployError(f"joint targets must be numbers [rad], got {bad}")
     command = JointTrajectoryCommand(stamp=wall_stamp(), command_id=uuid.uuid4().hex[:8], names=tuple(targets),
                                      times_s=np.array([args.time]), positions=np.array([list(targets.values())], float))
-    async with Bus(client_config(args)) as bus:
-        ack = await bus.request(K.ROBOT_TRAJECTORY, command, timeout=args.timeout)
-    print(json.dumps(to_plain(ack)))
-    return 0
+    return await ask(args, K.ROBOT_TRAJECTORY, command)
 
 
 async def cmd_gripper(args: argparse.Namespace) -> int:
     command = GripperCommand(stamp=wall_stamp(), command_id=uuid.uuid4().hex[:8], side=args.side,
                              close=args.action == "close")
-    async with Bus(client_config(args)) as bus:
-        ack = await bus.request(K.ROBOT_GRIPPER, command, timeout=args.timeout)
-    print(json.dumps(to_plain(ack)))
-    return 0
+    return await ask(args, K.ROBOT_GRIPPER, command)
 
 
 async def cmd_router(args: argparse.Namespace) -> int:
