@@ -207,6 +207,9 @@ class ExecutorActor(Actor):
         task = self.current
         if task is not None and not task.done():
             task.cancel()
+            # let the cancelled action unwind first, so none of its commands can follow the hold
+            with contextlib.suppress(asyncio.CancelledError, Exception):
+                await asyncio.wait_for(asyncio.shield(task), 0.05)
         await self._halt_arms(stop.reason or "stop")
         self.last_stop_latency_s = time.monotonic() - received
         self.counters["stops"] += 1
@@ -226,7 +229,7 @@ class ExecutorActor(Actor):
         if self.joints is not None:
             index = {n: i for i, n in enumerate(self.joints.names)}
             names = tuple(n for n in HOLD_JOINTS if n in index)
-            now = np.array([[self.joints.position[index[n]] for n in names]])
+            now = self.robot.clip_to_limits(names, np.array([[self.joints.position[index[n]] for n in names]]))
             calls.append(self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
                 stamp=wall_stamp(), command_id="hold", names=names, times_s=np.array([0.05]), positions=now),
                 timeout=2.0))

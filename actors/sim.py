@@ -243,7 +243,9 @@ class SimActor(Actor):
 
     async def _stop_robot(self, cmd: StopCommand) -> CommandAck | ErrorReply:
         def apply() -> CommandAck:
-            self.live.world.stop()
+            self.live.world.stop()  # holds the world's trajectories, stops walking at the next breakpoint
+            if self.walker is not None:
+                self.walker.hold_upper_body()  # arm motions stop at once
             return CommandAck(stamp=wall_stamp(self.live.world.time), command_id="stop", accepted=True,
                               detail=f"stop: {cmd.reason}")
 

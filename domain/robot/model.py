@@ -37,6 +37,15 @@ class RobotModel:
             raise talos.RobotModelError(f"unknown joint {joint!r}")
         return int(self.model.joints[self.model.getJointId(joint)].idx_v)
 
+    def clip_to_limits(self, joints: tuple[str, ...] | list[str], positions: np.ndarray) -> np.ndarray:
+        """Joint positions [rad] moved into the joints' position limits (measured encoder values can
+        sit a hair outside them; a command made of them must not be refused for it)."""
+        out = np.array(positions, dtype=float, copy=True)
+        for i, joint in enumerate(joints):
+            k = self.q_index(joint)
+            out[..., i] = np.clip(out[..., i], self.model.lowerPositionLimit[k], self.model.upperPositionLimit[k])
+        return out
+
     def frame_id(self, frame: str) -> int:
         """Id of a named frame; raises for an unknown frame."""
         if not self.model.existFrame(frame):

@@ -143,6 +143,12 @@ class WalkingController:
         with self._lock:
             self._pending.append(("stop", None))
 
+    def hold_upper_body(self) -> None:
+        """Stop every upper-body (arm, torso, head) trajectory at once: the joints keep the targets
+        they have reached (walking is not affected; `stop` ends a walk at its next breakpoint)."""
+        with self._lock:
+            self._pending.append(("hold", None))
+
     def set_params(self, params: WalkingParams) -> None:
         """New walking parameters (step duration, double-support ratio, CoM height...): applied as
         soon as the robot stands (the CoM height moves there over HEIGHT_RAMP_S), so a walk
@@ -322,6 +328,9 @@ class WalkingController:
                 self._trajectories = [(tr, t0) for tr, t0 in self._trajectories
                                       if not set(tr.joints) & set(traj.joints)]
                 self._trajectories.append((traj, t))
+            elif kind == "hold":
+                self._upper_body(t)  # the targets reached now become the posture
+                self._trajectories = []
             elif kind == "gripper":
                 side, value = arg  # type: ignore[misc]
                 self._posture[_J[talos.GRIPPER_JOINTS[side]]] = value

@@ -74,3 +74,31 @@ async def test_stop_mid_swing_waits_for_double_support_then_a_new_walk_resumes(r
     end = (await odometry.get()).decode(PoseStamped)
     assert float(end.pose.position[0]) > x + 0.25
     assert math.isfinite(float(end.pose.position[1]))
+
+
+async def test_robot_stop_halts_an_arm_motion_at_once(router: Bus, actors: ActorProcesses) -> None:
+    from domain.messages import JointState, JointTrajectoryCommand
+
+    joints = router.subscribe("sensor/joint_state", latest_only=True)
+    actors.start("actors.sim", "sim", '{"scene": "flat"}')
+    await wait_alive(router, "sim", timeout=60)
+    await asyncio.sleep(1.0)
+    ack = await router.request("rpc/robot/trajectory", JointTrajectoryCommand(
+        stamp=wall_stamp(), command_id="arm", names=("arm_left_1_joint",), times_s=np.array([3.0]),
+        positions=np.array([[-1.2]])), timeout=10, expected=CommandAck)
+    assert ack.accepted
+
+    async def shoulder() -> float:
+        state = (await joints.get()).decode(JointState)
+        return float(state.position[state.names.index("arm_left_1_joint")])
+
+    await asyncio.sleep(1.0)
+    before = await shoulder()
+    await router.request("rpc/robot/stop", StopCommand(stamp=wall_stamp(), reason="test"), timeout=10,
+                         expected=CommandAck)
+    await asyncio.sleep(0.3)
+    held = await shoulder()
+    await asyncio.sleep(1.0)
+    later = await shoulder()
+    assert abs(later - held) < 0.02, f"the arm kept moving after the stop ({later - held:+.3f} rad)"
+    assert held > -1.0 and held < before + 0.05  # it stopped on its way, well short of -1.2 rad

@@ -34,3 +34,12 @@ def test_hands_move_rigidly_with_the_base(x: float, y: float, yaw: float) -> Non
         expected = np.array([c * home[side][0] - s * home[side][1] + x, s * home[side][0] + c * home[side][1] + y,
                              home[side][2]])
         assert np.allclose(moved[side], expected, atol=1e-9)
+
+
+def test_measured_positions_just_outside_a_limit_are_clipped_into_it() -> None:
+    robot = load_talos()
+    k = robot.q_index("torso_2_joint")
+    low, high = robot.model.lowerPositionLimit[k], robot.model.upperPositionLimit[k]
+    clipped = robot.clip_to_limits(["torso_2_joint", "head_1_joint"], np.array([[low - 7e-4, 0.1]]))
+    assert clipped[0, 0] == low and clipped[0, 1] == 0.1
+    assert robot.clip_to_limits(["torso_2_joint"], np.array([high + 1.0]))[0] == high
