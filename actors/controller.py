@@ -26,7 +26,7 @@ from domain.messages import (
     TaskPlan,
     TaskStatus,
 )
-from domain.task.atoms import Atom
+from domain.task.atoms import parse_atom
 from domain.task.controller import (
     ActionFinished,
     Command,
@@ -49,12 +49,6 @@ from domain.task.model import TaskModel, load_task
 from domain.task.planner import ClassicalPlanner
 
 PDDL_DIR = Path(__file__).resolve().parents[1] / "pddl"
-
-
-def parse_atom(text: str) -> Atom:
-    """"(on plastic_bottle table)" → Atom("on", ("plastic_bottle", "table"))."""
-    name, *args = text.strip().strip("()").split()
-    return Atom(name, tuple(args))
 
 
 class ControllerActor(Actor):

@@ -9,7 +9,6 @@ parameters (quantisation, successor set, time budget, ...) change at run time on
 
 from __future__ import annotations
 
-import math
 import time
 from typing import Any, ClassVar
 
@@ -35,22 +34,10 @@ from domain.messages import (
     PointCloud,
     PoseStamped,
 )
+from domain.perception.clouds import ground_frame
 
 PLAN_SERVICE = K.RPC.format(service="footstep/plan")
 LAST_PLAN = "percept/footstep/plan"
-
-
-def ground_frame(odometry: PoseStamped | None) -> np.ndarray:
-    """World ← ground frame (4 x 4): the base's x, y and yaw, on the floor (z = 0)."""
-    t = np.eye(4)
-    if odometry is None:
-        return t
-    x, y, z, w = odometry.pose.orientation
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    c, s = math.cos(yaw), math.sin(yaw)
-    t[:2, :2] = [[c, -s], [s, c]]
-    t[:2, 3] = odometry.pose.position[:2]
-    return t
 
 
 class FootstepActor(Actor):
@@ -93,7 +80,8 @@ class FootstepActor(Actor):
         self.odometry = odometry
 
     async def _on_cloud(self, cloud: PointCloud) -> None:
-        frame = ground_frame(self.odometry)
+        frame = np.eye(4) if self.odometry is None else ground_frame(self.odometry.pose.position,
+                                                                    self.odometry.pose.orientation)
         points = np.asarray(cloud.points, dtype=np.float64)
         local = (np.linalg.inv(frame) @ np.c_[points, np.ones(len(points))].T).T[:, :3] if len(points) else points
         motion = np.linalg.inv(frame) @ self.model_frame if self.model is not None else None

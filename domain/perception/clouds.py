@@ -24,6 +24,16 @@ def pose_matrix(position: np.ndarray, quaternion_xyzw: np.ndarray) -> np.ndarray
     return t
 
 
+def ground_frame(position: np.ndarray, quaternion_xyzw: np.ndarray) -> np.ndarray:
+    """World ← ground frame (4 x 4) under a base pose: its x, y and yaw, on the floor (z = 0)."""
+    x, y, z, w = (float(v) for v in quaternion_xyzw)
+    yaw = float(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+    t = np.eye(4)
+    t[:2, :2] = [[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]]
+    t[:2, 3] = np.asarray(position, dtype=float)[:2]
+    return t
+
+
 def transform(points: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Points (N, 3) [m] moved by a 4 x 4 transform, as float32."""
     pts = np.asarray(points, dtype=np.float64)

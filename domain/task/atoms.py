@@ -32,6 +32,12 @@ class Literal:
         return str(self.atom) if self.positive else f"(not {self.atom})"
 
 
+def parse_atom(text: str) -> Atom:
+    """"(on plastic_bottle table)" → Atom("on", ("plastic_bottle", "table"))."""
+    name, *args = text.strip().strip("()").split()
+    return Atom(name, tuple(args))
+
+
 def violated(literals: Iterable[Literal], state: frozenset[Atom]) -> tuple[Literal, ...]:
     """The literals of `literals` that `state` does not satisfy, in order."""
     return tuple(lit for lit in literals if not lit.holds(state))
