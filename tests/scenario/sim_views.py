@@ -8,6 +8,7 @@ import numpy as np
 from domain.tracking import ObjectTracker, TrackerParams, reference_from_shapes
 from domain.tracking.cluster import reference_from_first_view
 from domain.tracking.planes import PlaneQuery, choose_plane, segment_planes
+from domain.tracking.rotation import euler_to_matrix
 from domain.tracking.shapes import Cylinder, Paint
 from sim.scenes import catalog
 from sim.world import SimWorld
@@ -43,3 +44,14 @@ def bottle_tracker_at_table(seed: int) -> tuple[SimWorld, ObjectTracker, np.ndar
     tracker = ObjectTracker(ref, pose0, TrackerParams(), np.random.default_rng(seed), frame="base_link",
                             initial_spread=np.array([0.015, 0.015, 0.015, 0.05, 0.05, 0.05]))
     return world, tracker, pose0
+
+
+def track_bottle_frame(world: SimWorld, tracker: ObjectTracker):  # type: ignore[no-untyped-def]
+    """One camera frame through the tracker: the estimate, its position error [m] and the tilt
+    error of the bottle's axis [deg] against ground truth (checks only)."""
+    xyz, rgb, camera = cloud_in_base(world.depth_camera())
+    estimate = tracker.update(xyz, rgb, world.time, frame="base_link", viewpoint=camera[:3, 3])
+    truth = truth_in_base(world, "plastic_bottle")
+    axis = euler_to_matrix(estimate.pose[3:])[:, 2]
+    tilt = float(np.degrees(np.arccos(np.clip(abs(axis @ truth[:3, 2]), -1, 1))))
+    return estimate, float(np.linalg.norm(estimate.pose[:3] - truth[:3, 3])), tilt

@@ -12,8 +12,7 @@ import numpy as np
 import pytest
 
 from domain.tracking import TrackState
-from domain.tracking.rotation import euler_to_matrix
-from tests.scenario.sim_views import bottle_tracker_at_table, cloud_in_base, truth_in_base
+from tests.scenario.sim_views import bottle_tracker_at_table, track_bottle_frame, truth_in_base
 
 sim_world = pytest.importorskip("sim.world")
 catalog = pytest.importorskip("sim.scenes.catalog")
@@ -29,13 +28,9 @@ def test_tracks_the_sim_bottle_while_it_is_slid() -> None:
         if 30 <= k < 55:  # slid 4 mm a frame: 10 cm towards the robot's right
             w.disturb("slide", object="plastic_bottle", dx=0.0, dy=-0.004)
         w.step(STEPS_PER_FRAME)
-        xyz, rgb, camera = cloud_in_base(w.depth_camera())
-        origin = camera[:3, 3]
-        e = tracker.update(xyz, rgb, w.time, frame="base_link", viewpoint=origin)
-        truth = truth_in_base(w, "plastic_bottle")
-        pos_err.append(np.linalg.norm(e.pose[:3] - truth[:3, 3]))
-        axis = euler_to_matrix(e.pose[3:])[:, 2]
-        tilt_err.append(np.degrees(np.arccos(np.clip(abs(axis @ truth[:3, 2]), -1, 1))))
+        e, error, tilt = track_bottle_frame(w, tracker)
+        pos_err.append(error)
+        tilt_err.append(tilt)
         states.append(e.state)
     pos_err_a = np.array(pos_err)
     print(f"sim bottle: rms {np.sqrt(np.mean(pos_err_a[15:] ** 2)) * 1e3:.2f} mm, max {pos_err_a[15:].max() * 1e3:.2f} mm,"

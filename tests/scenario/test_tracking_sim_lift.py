@@ -19,8 +19,7 @@ import numpy as np
 import pytest
 
 from domain.tracking import TrackState
-from domain.tracking.rotation import euler_to_matrix
-from tests.scenario.sim_views import bottle_tracker_at_table, cloud_in_base, truth_in_base
+from tests.scenario.sim_views import bottle_tracker_at_table, track_bottle_frame
 
 sim_world = pytest.importorskip("sim.world")
 catalog = pytest.importorskip("sim.scenes.catalog")
@@ -60,13 +59,9 @@ def test_tracks_the_sim_bottle_lifted_and_put_back() -> None:
             else:
                 lowering = False  # it is on the table again
                 landed_at = k + 1
-        xyz, rgb, camera = cloud_in_base(w.depth_camera())
-        origin = camera[:3, 3]
-        e = tracker.update(xyz, rgb, w.time, frame="base_link", viewpoint=origin)
-        truth = truth_in_base(w, "plastic_bottle")
-        pos_err.append(np.linalg.norm(e.pose[:3] - truth[:3, 3]))
-        axis = euler_to_matrix(e.pose[3:])[:, 2]
-        tilt_err.append(np.degrees(np.arccos(np.clip(abs(axis @ truth[:3, 2]), -1, 1))))
+        e, error, tilt = track_bottle_frame(w, tracker)
+        pos_err.append(error)
+        tilt_err.append(tilt)
         states.append(e.state)
         times.append(e.compute_time)
         particles.append(e.particles)
