@@ -69,5 +69,7 @@ async def test_bottle_found_followed_while_slid_and_stable_when_still(router: Bu
     after = await next_pose(poses, where=lambda p: p.stamp.robot_time_s > truth.stamp.robot_time_s)
     assert after.state != "lost"
     assert error(after, truth) < 0.03
-    stable = await next_pose(poses, timeout=30, where=lambda p: p.state == "stable")
-    assert stable.compute_time_s < 0.01
+    # held Stable frames repeat the estimate without weighing any particle (no timing asserted here:
+    # compute times are measured by bench/tracker.py)
+    held = await next_pose(poses, timeout=30, where=lambda p: p.state == "stable" and p.particles == 0)
+    assert error(held, (await truths.get()).decode(SimTruth)) < 0.03
