@@ -32,6 +32,7 @@ from domain.task.controller import (
     Command,
     Dispatch,
     Event,
+    ExecutorBack,
     ExecutorLost,
     ExecutorStopped,
     GoalGiven,
@@ -84,12 +85,20 @@ class ControllerActor(Actor):
         self.log.info("controller_ready", domain=str(domain_path), atoms=len(self.model.all_atoms()))
 
     # -- bus → events ----------------------------------------------------------------------------
-    def _on_goal(self, goal: Goal) -> None:
+    async def _on_goal(self, goal: Goal) -> None:
         try:
             literals = parse_goal(goal.pddl, self.model)
         except GoalError as exc:
             self.counters["goals_rejected"] += 1
             self._report(goal.goal_id, "rejected", str(exc))
+            return
+        # unsatisfiable, not merely unreachable now: no plan even from the task's initial scene
+        # (from the current state, "no plan" means waiting, e.g. while a person holds the bottle)
+        nominal = await self.run_blocking(self.planner.plan, self.model.init, literals)
+        if not nominal.found:
+            self.counters["goals_rejected"] += 1
+            self._report(goal.goal_id, "rejected", f"goal {goal.pddl} is unsatisfiable: no plan reaches it even "
+                                                   f"from the task's initial state ({nominal.reason})")
             return
         self._report(goal.goal_id, "received", f"goal {goal.pddl}")
         self.events.put_nowait(GoalGiven(goal.goal_id, literals, time.monotonic()))
@@ -107,12 +116,17 @@ class ControllerActor(Actor):
 
     async def _watch_executor(self) -> None:
         inbox = self.bus.watch_liveliness(K.ALIVE.format(actor=self.params["executor"]))
-        seen = False
+        seen = lost = False
         while True:
             _key, alive = await inbox.get()
             if alive:
                 seen = True
-            elif seen:
+                if lost:
+                    lost = False
+                    self.log.info("executor_back")
+                    self.events.put_nowait(ExecutorBack(time.monotonic()))
+            elif seen and not lost:
+                lost = True
                 self.log.warning("executor_lost")
                 self.events.put_nowait(ExecutorLost(time.monotonic()))
 

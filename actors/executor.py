@@ -68,6 +68,7 @@ from domain.messages import (
     Pose,
     PoseStamped,
     StopCommand,
+    SymbolState,
     TrackRequest,
 )
 from domain.robot import talos
@@ -107,7 +108,6 @@ class ExecutorActor(Actor):
         "pour_spot": [0.46, -0.04, 0.88],
         "pour_clearance_m": 0.02,
         "pour_hold_s": 1.5,
-        "assist_period_s": 0.5,
         "speed": 0.5,
         "settle_s": 0.3,
         "perception_timeout_s": 5.0,
@@ -138,6 +138,8 @@ class ExecutorActor(Actor):
         self.subscribe(K.OBJECT_POSE.format(name="*"), ObjectPose, self._on_object, capacity=256)
         self.subscribe(K.EXEC_COMMAND, ActionCommand, self._on_command)
         self.subscribe(K.EXEC_STOP, StopCommand, self._on_stop)
+        self.symbols: dict[str, bool] = {}
+        self.subscribe(K.SYMBOL_STATE, SymbolState, self._on_symbols, latest_only=True)
         self.spawn(self._start_perception(), name="start-perception")
 
     # -- inputs ------------------------------------------------------------------------------------
@@ -149,6 +151,9 @@ class ExecutorActor(Actor):
 
     def _on_base(self, base: PoseStamped) -> None:
         self.base = base
+
+    def _on_symbols(self, state: SymbolState) -> None:
+        self.symbols = dict(zip(state.atoms, (bool(v) for v in state.values), strict=True))
 
     def _on_object(self, pose: ObjectPose) -> None:
         self.poses[pose.name] = self.last_poses[pose.name] = (time.monotonic(), pose)
@@ -304,21 +309,34 @@ class ExecutorActor(Actor):
             return np.asarray(pose.pose.position, dtype=float)
 
     def _held(self, item: str, side: str) -> np.ndarray:
-        """Where a held item's centre is [m]: its tracked pose when fresh and not lost, else the
-        hand's pose plus the offset seen at the grasp (the hand hides much of a held item)."""
-        pose = self._latest(item)
-        if pose is not None:
-            return np.asarray(pose.pose.position, dtype=float)
-        offset = self.hold_offsets.get(item)
+        """Where a held item's centre is [m]: the hand's pose plus the offset seen at the grasp
+        (proprioception: the hand hides much of a held item and its track drifts); an item this
+        hand does not hold is where it was last tracked."""
+        offset = self.hold_offsets.get(item) if self.holding.get(item) == side else self._recovered_hold(item, side)
         if offset is None:
-            return self._last_known(item)
+            pose = self._latest(item)
+            return np.asarray(pose.pose.position, dtype=float) if pose is not None else self._last_known(item)
         tool = self._tool(side)
         return tool[:3, 3] + tool[:3, :3] @ offset
 
+    def _recovered_hold(self, item: str, side: str) -> np.ndarray | None:
+        """After a restart the executor does not remember its grasps: when the grounded state says
+        this hand holds the item, assume the nominal side grasp (the item's centre below the
+        grasp point) and remember it; None when the hand does not hold it."""
+        arm = next((a for a, s in ARM_SIDES.items() if s == side), None)
+        if arm is None or not self.symbols.get(f"(grasp {arm} {item})", False):
+            return None
+        nominal = side_grasp(np.array([0.5, 0.0, 0.8]), ITEMS[item], side, np.zeros(2))
+        self.hold_offsets[item] = nominal[:3, :3].T @ (np.array([0.5, 0.0, 0.8]) - nominal[:3, 3])
+        self.hold_rotations[item] = nominal[:3, :3].T
+        self.holding[item] = side
+        self.log.info("hold_recovered", item=item, side=side)
+        return self.hold_offsets[item]
+
     async def _retrack(self, item: str, side: str) -> None:
-        """Restart the tracker on a held item at the pose the hand puts it (the tool pose plus the
-        offset seen at the grasp): a held item moves with the hand, and the tracker's Stable state
-        does not always wake for it."""
+        """Restart the tracker on an item at the pose the hand puts it (the tool pose plus the
+        offset seen at the grasp): after a release the item is tracked again from where it was
+        put."""
         offset = self.hold_offsets.get(item)
         if offset is None:
             return
@@ -366,20 +384,7 @@ class ExecutorActor(Actor):
     async def _move(self, plan: ArmMotionPlan, command_id: str, clock: PmeClock) -> None:
         with clock.phase("execution"):
             ends = await self._send(plan, command_id)
-        assist = self.spawn(self._assist_tracking(), name="assist-tracking") if self.holding else None
-        try:
-            await self._wait_until(ends + float(self.params["settle_s"]), clock)
-        finally:
-            if assist is not None:
-                assist.cancel()
-
-    async def _assist_tracking(self) -> None:
-        """While held items move with the hands, restart their trackers at the hands' poses every
-        `assist_period_s`: the hand hides them and a lone tracker drifts off."""
-        while True:
-            await asyncio.sleep(float(self.params["assist_period_s"]))
-            for item, side in list(self.holding.items()):
-                await self._retrack(item, side)
+        await self._wait_until(ends + float(self.params["settle_s"]), clock)
 
     async def _grip(self, side: str, close: bool, clock: PmeClock) -> None:
         with clock.phase("execution"):
@@ -482,16 +487,14 @@ class ExecutorActor(Actor):
         self.holding[a.item] = side
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)
         await self._move(plan, f"settle-{a.item}", clock)
-        await self._retrack(a.item, side)
         return (f"grasped {a.item} with the {side} hand at {np.round(centre, 3).tolist()} (hand {miss * 1e3:.0f} mm "
                 f"from the grasp point) after {replans} re-plans")
 
     async def _pick(self, a: Pick, clock: PmeClock) -> str:
         side = ARM_SIDES[a.arm]
-        self.picked_from[a.item] = self._last_known(a.item)
+        self.picked_from[a.item] = self._held(a.item, side)
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["lift_m"])), clock)
         await self._move(plan, f"pick-{a.item}", clock)
-        await self._retrack(a.item, side)
         return f"lifted {a.item} by {self.params['lift_m']} m"
 
     async def _reach_put(self, a: ReachPut, clock: PmeClock) -> str:
@@ -507,6 +510,7 @@ class ExecutorActor(Actor):
     async def _release(self, a: Release, clock: PmeClock) -> str:
         side = ARM_SIDES[a.arm]
         await self._grip(side, False, clock)
+        await self._retrack(a.item, side)
         self.holding.pop(a.item, None)
         tool = self._tool(side)
         back = translated(tool, tool[:3, 2] * float(self.params["withdraw_m"]))  # tool +z points back along the approach
@@ -523,23 +527,19 @@ class ExecutorActor(Actor):
         placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot, clearance)
         plan = await self._plan(hold_side, "reach", placed.hold_tool, clock)
         await self._move(plan, f"pour-hold-{a.to_item}", clock)
-        await self._retrack(a.to_item, hold_side)
-        # the cup is where it is now, not where it was sent: place the bottle over the tracked cup
+        # the cup is where the hand has it now, not where it was sent: place the bottle over it
         cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
         placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, cup, clearance)
         plan = await self._plan(pour_side, "reach", placed.pour_tool, clock)
         await self._move(plan, f"pour-above-{a.to_item}", clock)
-        await self._retrack(a.from_item, pour_side)
         upright = self._tool(pour_side)
         spout = self._held(a.from_item, pour_side) + np.array([0.0, 0.0, source.half_height_m])
         tilt_axis = [1.0, 0.0, 0.0] if pour_side == "left" else [-1.0, 0.0, 0.0]  # the top leans toward the other hand
         plan = await self._plan(pour_side, "pour", translated(upright, spout - upright[:3, 3]), clock, tilt_axis=tilt_axis)
         await self._move(plan, f"pour-tilt-{a.from_item}", clock)
-        await self._retrack(a.from_item, pour_side)
         await self._wait_until(self._sim_time() + float(self.params["pour_hold_s"]), clock)
         plan = await self._plan(pour_side, "reach", upright, clock)
         await self._move(plan, f"pour-back-{a.from_item}", clock)
-        await self._retrack(a.from_item, pour_side)
         return f"poured {a.from_item} into {a.to_item} over {np.round(cup, 3).tolist()}"
 
 

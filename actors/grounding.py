@@ -3,7 +3,8 @@ sensors (thesis Fig. 6.2, Fig. 6.20 step 1) and publishes the symbolic state on 
 
 Inputs: tracked objects (percept/object/<name>), joint states (gripper closure, hand positions by
 forward kinematics from the estimated base pose on state/odometry), and the wrist force sensors
-(held load = |f| - |f| of the empty hand, measured at start). Rules: `domain.grounding`.
+(held load = |f| - |f| of the empty hand, measured at start). Rules: `domain.grounding`; a held
+item is placed by the hand's kinematics, not by its (occluded) track.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from domain.grounding.rules import RuleParams
 from domain.grounding.world import tea_world
 from domain.messages import JointState, ObjectPose, PoseStamped, SymbolState, Wrench
 from domain.robot import talos
-from domain.robot.kinematics import configuration, hand_positions
+from domain.robot.kinematics import configuration, hand_poses
 from domain.robot.model import load_talos
 from domain.task.model import load_task
 
@@ -46,6 +47,9 @@ class GroundingActor(Actor):
         "pour_change_n": 1.0,
         "hold_distance_m": 0.15,
         "closed_fraction": 0.5,
+        "empty_fraction": 0.8,
+        "confirm_poured": 4,
+        "occluded_within_m": 0.0,
     }
 
     async def setup(self) -> None:
@@ -53,8 +57,11 @@ class GroundingActor(Actor):
         self.atoms = model.all_atoms()
         rules = RuleParams(z_tolerance_m=float(self.params["z_tolerance_m"]), pour_change_n=float(self.params["pour_change_n"]),
                            hold_distance_m=float(self.params["hold_distance_m"]),
-                           closed_fraction=float(self.params["closed_fraction"]))
-        self.grounder = SymbolGrounder(tea_world(), self.atoms, model.init, rules, int(self.params["confirm"]))
+                           closed_fraction=float(self.params["closed_fraction"]),
+                           empty_fraction=float(self.params["empty_fraction"]),
+                           occluded_within_m=float(self.params["occluded_within_m"]))
+        self.grounder = SymbolGrounder(tea_world(), self.atoms, model.init, rules, int(self.params["confirm"]),
+                                       int(self.params["confirm_poured"]))
         self.robot = await self.run_blocking(load_talos)
         self.items: dict[str, ItemObservation] = {}
         self.joints: JointState | None = None
@@ -92,7 +99,7 @@ class GroundingActor(Actor):
             return {}
         q = configuration(self.robot, self.joints.names, self.joints.position,
                           self.base.pose.position, self.base.pose.orientation)
-        positions = hand_positions(self.robot, q)
+        poses = hand_poses(self.robot, q)
         index = {name: i for i, name in enumerate(self.joints.names)}
         hands = {}
         for arm, side in tea_world().arms.items():
@@ -101,12 +108,29 @@ class GroundingActor(Actor):
             grip = self.joints.position[index[talos.GRIPPER_JOINTS[side]]] if talos.GRIPPER_JOINTS[side] in index else 0.0
             closed = float(np.clip(grip / GRIPPER_CLOSED_RAD, 0.0, 1.0))
             load = max(0.0, self.wrist_norm[side] - float(np.mean(self.baseline[side])))
-            hands[arm] = HandObservation(positions[side], closed, load)
+            hands[arm] = HandObservation(poses[side][0], closed, load, poses[side][1])
         return hands
 
     def _tick(self) -> None:
         now = self.joints.stamp.robot_time_s if self.joints else wall_stamp().robot_time_s
-        changed = self.grounder.update(Observation(now, dict(self.items), self._hands()))
+        hands = self._hands()
+        before = self.grounder.holds
+        changed = self.grounder.update(Observation(now, dict(self.items), hands))
+        after = self.grounder.holds
+        for arm in set(before) | set(after):
+            if (arm in before) != (arm in after) or (arm in after and before[arm].baseline_n != after[arm].baseline_n
+                                                    and after[arm].baseline_ready(self.grounder.params.settle_samples)):
+                hand = hands.get(arm)
+                self.log.info("hold_changed", arm=arm, holds=after[arm].item if arm in after else None,
+                              baseline_n=after[arm].baseline_n if arm in after else None,
+                              closed=round(hand.gripper_closed, 3) if hand else None,
+                              load_n=round(hand.load_n, 2) if hand else None, time_s=now)
+        if any(a.predicate == "on" for a in changed):
+            self.log.info("on_sensed", items={n: [round(float(v), 3) for v in o.position] + [o.valid] for n, o in self.items.items()},
+                          hands={arm: [round(float(v), 3) for v in h.position] for arm, h in hands.items()}, time_s=now)
+        if any(a.predicate == "poured" for a in changed):
+            self.log.info("poured_sensed", loads={arm: round(h.load_n, 2) for arm, h in hands.items()},
+                          baselines={arm: h.baseline_n for arm, h in after.items()}, time_s=now)
         self.pending_changes.update(map(str, changed))
         wall = wall_stamp().wall_time_s
         if self.pending_changes or wall - self.last_publish >= float(self.params["heartbeat_s"]):

@@ -1,9 +1,10 @@
 """The symbol grounder: keeps every ground atom's truth value from the latest perception.
 
-Inputs are plain observations (tracked item positions and states, each hand's position, gripper
+Inputs are plain observations (tracked item positions and states, each hand's pose, gripper
 closure and wrist load); the grounder applies the rules, debounces each atom, and reports the
 atoms that changed with the time they were sensed. A lost track leaves the item's atoms as they
-were (unknown is not false), so an occluded object does not fake a violation.
+were (unknown is not false), so an occluded object does not fake a violation. A held item is
+placed by the hand that holds it (`domain.grounding.holding`), not by its track.
 """
 
 from __future__ import annotations
@@ -13,7 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from domain.grounding.debounce import Debouncer
-from domain.grounding.rules import RuleParams, holds, on_support, poured_after
+from domain.grounding.holding import Hold, grasp_begins, gripper_holds_something, nearest_item
+from domain.grounding.rules import RuleParams, on_support, poured_after
 from domain.grounding.world import GroundingWorld
 from domain.task.atoms import Atom
 
@@ -28,12 +30,13 @@ class ItemObservation:
 
 @dataclass(frozen=True)
 class HandObservation:
-    """One hand: position [m] (world, from kinematics), gripper closure 0..1 [-], and the wrist
-    load [N] above the unloaded hand's reading."""
+    """One hand: position [m] and rotation (world, from kinematics), gripper closure 0..1 [-], and
+    the wrist load [N] above the unloaded hand's reading."""
 
     position: np.ndarray
     gripper_closed: float
     load_n: float
+    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
 
 
 @dataclass(frozen=True)
@@ -47,26 +50,38 @@ class Observation:
 
 @dataclass
 class SymbolGrounder:
-    """Truth values of all ground atoms of a task, kept from observations."""
+    """Truth values of all ground atoms of a task, kept from observations.
+
+    `confirm` consecutive observations flip an atom; (poured ...) atoms need `confirm_poured`
+    (a weight reading is noisier than a pose)."""
 
     world: GroundingWorld
     atoms: tuple[Atom, ...]
     initial: frozenset[Atom]
     params: RuleParams = field(default_factory=RuleParams)
     confirm: int = 2
+    confirm_poured: int = 4
     _values: dict[Atom, Debouncer] = field(init=False)
     _sensed: dict[Atom, float] = field(init=False)
-    _load_at_grasp: dict[tuple[str, str], float] = field(init=False)
+    _last_seen: dict[str, np.ndarray] = field(init=False)
+    _holds: dict[str, Hold] = field(init=False)
 
     def __post_init__(self) -> None:
-        self._values = {a: Debouncer(a in self.initial, self.confirm) for a in self.atoms}
+        self._values = {a: Debouncer(a in self.initial, self.confirm_poured if a.predicate == "poured" else self.confirm)
+                        for a in self.atoms}
         self._sensed = {a: float("nan") for a in self.atoms}
-        self._load_at_grasp = {}
+        self._last_seen = {}
+        self._holds = {}
 
     @property
     def state(self) -> frozenset[Atom]:
         """The atoms that hold now."""
         return frozenset(a for a, d in self._values.items() if d.value)
+
+    @property
+    def holds(self) -> dict[str, Hold]:
+        """What each hand (PDDL arm name) holds now, by proprioception."""
+        return dict(self._holds)
 
     def sensed_time(self, atom: Atom) -> float:
         """When the atom's truth value was last confirmed by an observation [s] (nan: never)."""
@@ -84,48 +99,73 @@ class SymbolGrounder:
                 changed.append(atom)
         return tuple(changed)
 
-    def _evaluate(self, obs: Observation) -> dict[Atom, bool]:
-        out: dict[Atom, bool] = {}
+    def _update_holds(self, obs: Observation) -> None:
+        """End holds whose gripper opened or closed on nothing; begin one where a gripper closed
+        on the item last seen near it."""
         p = self.params
+        for arm, hand in obs.hands.items():
+            if arm in self._holds and not gripper_holds_something(hand.gripper_closed, p):
+                del self._holds[arm]
+        taken = {h.item for h in self._holds.values()}
+        for arm, hand in obs.hands.items():
+            if arm in self._holds:
+                continue
+            nearest = nearest_item(hand.position, self._last_seen, taken)
+            if nearest is not None and grasp_begins(hand.gripper_closed, hand.load_n, nearest[1], p):
+                item = nearest[0]
+                offset = np.asarray(hand.rotation).T @ (self._last_seen[item] - np.asarray(hand.position))
+                self._holds[arm] = Hold(item, offset)
+                taken.add(item)
+
+    def _occluded(self, name: str, position: np.ndarray, obs: Observation) -> bool:
+        """An item seen, or last trusted, within `occluded_within_m` of a hand that holds nothing:
+        the hand hides the item from the camera and its track sinks or jumps off (onto the arm),
+        so the observation is not evidence."""
+        r = self.params.occluded_within_m
+        if r <= 0:
+            return False
+        places = [position] + ([self._last_seen[name]] if name in self._last_seen else [])
+        return any(arm not in self._holds and float(np.linalg.norm(p - np.asarray(h.position))) < r
+                   for arm, h in obs.hands.items() for p in places)
+
+    def _evaluate(self, obs: Observation) -> dict[Atom, bool]:
+        p = self.params
+        trusted = {name: np.asarray(seen.position, dtype=float) for name, seen in obs.items.items()
+                   if seen.valid and name in self.world.items
+                   and not self._occluded(name, np.asarray(seen.position, dtype=float), obs)}
+        self._last_seen.update(trusted)
+        self._update_holds(obs)
+        positions = dict(trusted)
+        held_by = {}
+        for arm, hold in self._holds.items():  # a held item is where the hand has it, whatever the camera says
+            hand = obs.hands.get(arm)
+            if hand is not None:
+                self._last_seen[hold.item] = hold.item_position(hand.position, hand.rotation)
+            positions[hold.item] = self._last_seen[hold.item]
+            held_by[hold.item] = arm
+        out: dict[Atom, bool] = {}
         for atom in self.atoms:
             if atom.predicate == "on":
                 item, support = atom.args
-                seen = obs.items.get(item)
-                if seen is not None and seen.valid and item in self.world.items and support in self.world.supports:
-                    out[atom] = on_support(seen.position, self.world.items[item], self.world.supports[support], p)
-        grasped: dict[str, list[str]] = {arm: [] for arm in obs.hands}
-        for atom in self.atoms:
-            if atom.predicate != "grasp":
-                continue
-            arm, item = atom.args
-            hand, seen = obs.hands.get(arm), obs.items.get(item)
-            if hand is None or seen is None or not seen.valid:
-                continue
-            distance = float(np.linalg.norm(np.asarray(hand.position) - np.asarray(seen.position)))
-            value = holds(hand.gripper_closed, distance, hand.load_n, p)
-            out[atom] = value
-            if value:
-                grasped[arm].append(item)
-                self._load_at_grasp.setdefault((arm, item), hand.load_n)
-            else:
-                self._load_at_grasp.pop((arm, item), None)
-        # a held item the camera does not see (the hand hides it) stays held: its grasp atom is not
-        # evaluated, so the hand is not empty and its load still tells whether it was poured into
-        for atom in self.atoms:
-            if atom.predicate == "grasp" and atom not in out and self._values[atom].value:
+                if item in positions and item in self.world.items and support in self.world.supports:
+                    out[atom] = on_support(positions[item], self.world.items[item], self.world.supports[support], p)
+            elif atom.predicate == "grasp" and atom.args[0] in obs.hands:
                 arm, item = atom.args
-                if arm in grasped and (arm, item) in self._load_at_grasp:
-                    grasped[arm].append(item)
-        for atom in self.atoms:
-            if atom.predicate == "handempty" and atom.args[0] in obs.hands:
-                # empty = holding none of the items (wrist noise alone never fills it)
-                out[atom] = not grasped.get(atom.args[0])
-        for atom in self.atoms:
-            if atom.predicate != "poured":
+                out[atom] = held_by.get(item) == arm
+            elif atom.predicate == "handempty" and atom.args[0] in obs.hands:
+                out[atom] = atom.args[0] not in self._holds
+        for arm, hold in list(self._holds.items()):
+            if arm not in obs.hands:
                 continue
-            item = atom.args[0]
-            for arm, items in grasped.items():
-                if item in items:
-                    previous = self._values[atom].value
-                    out[atom] = poured_after(previous, self._load_at_grasp[(arm, item)], obs.hands[arm].load_n, p)
+            free = not any(on_support(positions[hold.item], self.world.items[hold.item], s, p)
+                           for s in self.world.supports.values()) if hold.item in self.world.items else False
+            if not free:  # resting on (or pressed against) a support: its load is not its weight
+                continue
+            load = obs.hands[arm].load_n
+            if not hold.baseline_ready(p.settle_samples):
+                self._holds[arm] = hold.with_free_load(load, p.settle_samples)
+                continue
+            atom = Atom("poured", (hold.item,))
+            if atom in self._values:
+                out[atom] = poured_after(self._values[atom].value, float(hold.baseline_n), load, p)
         return out

@@ -12,16 +12,22 @@ from domain.grounding.world import ItemShape, SupportSurface
 @dataclass(frozen=True)
 class RuleParams:
     """Thresholds of the rules: on: bottom within z_tolerance_m [m] of the top and inside the
-    top's outline (less margin_m [m]); grasp: gripper closed beyond closed_fraction [-], item
-    within hold_distance_m [m] of the hand, and a held load above min_load_n [N]; poured: a
-    held-weight change beyond pour_change_n [N]."""
+    top's outline (less margin_m [m]); grasp: gripper closed beyond closed_fraction [-] but short
+    of empty_fraction [-] (closed on nothing), item within hold_distance_m [m] of the hand, and a
+    held load above min_load_n [N]; poured: a held-weight change beyond pour_change_n [N] from the
+    mean of the first settle_samples [-] readings of the item hanging free of every support. An
+    item not held but within occluded_within_m [m] of a hand is hidden by it: its track is not
+    trusted (0 turns this off)."""
 
     z_tolerance_m: float = 0.03
     margin_m: float = 0.0
     closed_fraction: float = 0.5
+    empty_fraction: float = 0.8
     hold_distance_m: float = 0.15
     min_load_n: float = 0.2
     pour_change_n: float = 1.0
+    settle_samples: int = 5
+    occluded_within_m: float = 0.0
 
 
 def on_support(item_position: np.ndarray, item: ItemShape, support: SupportSurface, p: RuleParams) -> bool:
@@ -33,14 +39,6 @@ def on_support(item_position: np.ndarray, item: ItemShape, support: SupportSurfa
         for c, o, h in zip((x, y), support.center, support.half_extents, strict=True)
     )
     return inside and abs(bottom - support.top_z) <= p.z_tolerance_m
-
-
-def holds(gripper_closed: float, hand_to_item_m: float, held_load_n: float, p: RuleParams) -> bool:
-    """(grasp arm item): the gripper is closed around the item, near the hand, and carries load.
-
-    gripper_closed: 0 open .. 1 closed [-]; held_load_n: wrist force magnitude above the unloaded
-    hand [N]."""
-    return gripper_closed >= p.closed_fraction and hand_to_item_m <= p.hold_distance_m and held_load_n >= p.min_load_n
 
 
 def poured_after(previous: bool, load_at_grasp_n: float, load_now_n: float, p: RuleParams) -> bool:

@@ -37,3 +37,12 @@ def frame_positions(robot: RobotModel, q: np.ndarray, frames: dict[str, str]) ->
 def hand_positions(robot: RobotModel, q: np.ndarray) -> dict[str, np.ndarray]:
     """Positions [m] of both hands (gripper base frames), keyed "left" and "right"."""
     return frame_positions(robot, q, talos.HAND_FRAMES)
+
+
+def hand_poses(robot: RobotModel, q: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Positions [m] and rotation matrices (world) of both hands' gripper base frames, keyed
+    "left" and "right"."""
+    data = robot.model.createData()
+    pin.framesForwardKinematics(robot.model, data, q)
+    return {side: (data.oMf[robot.frame_id(frame)].translation.copy(), data.oMf[robot.frame_id(frame)].rotation.copy())
+            for side, frame in talos.HAND_FRAMES.items()}

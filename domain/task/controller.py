@@ -1,6 +1,7 @@
 """The task controller's decision logic (thesis Fig. 6.20), as a pure state machine.
 
-Events come in (a goal, a sensed symbolic state, a plan, an action's end, the executor's stop);
+Events come in (a goal, a sensed symbolic state, a plan, an action's end, the executor's stop,
+loss and return);
 commands go out (plan, dispatch, stop the executor, report). The actor shell runs the planner and
 the executor and feeds their answers back as events. The loop:
 
@@ -31,6 +32,7 @@ class Phase(StrEnum):
     EXECUTING = "executing"
     STOPPING = "stopping"  # a violation stopped the executor; replan once it confirms
     VERIFYING = "verifying"  # the action ended; waiting for its effects to be sensed
+    RECOVERING = "recovering"  # the executor is gone; plan again from the grounded state once it is back
     SUCCEEDED = "succeeded"
     FAILED = "failed"
 
@@ -77,11 +79,18 @@ class ExecutorLost:
 
 
 @dataclass(frozen=True)
+class ExecutorBack:
+    """The executor is up again after it was lost."""
+
+    time_s: float
+
+
+@dataclass(frozen=True)
 class Tick:
     time_s: float
 
 
-Event = GoalGiven | StateSensed | PlanFound | ActionFinished | ExecutorStopped | ExecutorLost | Tick
+Event = GoalGiven | StateSensed | PlanFound | ActionFinished | ExecutorStopped | ExecutorLost | ExecutorBack | Tick
 
 
 # -- commands ----------------------------------------------------------------------------------
@@ -142,6 +151,7 @@ class TaskControllerLogic:
     pending_cause: str = ""
     history: list[str] = field(default_factory=list)
     failures: dict[tuple[str, frozenset[Atom]], int] = field(default_factory=dict)
+    executor_up: bool = True
 
     @property
     def current(self) -> GroundAction | None:
@@ -164,6 +174,8 @@ class TaskControllerLogic:
             return self._on_stopped()
         if isinstance(event, ExecutorLost):
             return self._on_lost()
+        if isinstance(event, ExecutorBack):
+            return self._on_back()
         if isinstance(event, Tick):
             return self._on_tick(event)
         raise TypeError(f"unknown event {event!r}")
@@ -233,9 +245,21 @@ class TaskControllerLogic:
         return self._replan(self.pending_cause or "executor stopped")
 
     def _on_lost(self) -> list[Command]:
+        self.executor_up = False
         if self.phase in (Phase.EXECUTING, Phase.VERIFYING, Phase.STOPPING):
-            return self._replan("executor lost; re-grounded state")
+            return self._wait_for_executor()
         return []
+
+    def _on_back(self) -> list[Command]:
+        self.executor_up = True
+        if self.phase == Phase.RECOVERING:
+            return self._replan("executor restarted; re-grounded state")
+        return []
+
+    def _wait_for_executor(self) -> list[Command]:
+        self.phase = Phase.RECOVERING
+        self.history.append("executor lost")
+        return [Report(self.goal_id, Phase.RECOVERING, "executor lost; waiting for it to come back")]
 
     def _on_tick(self, event: Tick) -> list[Command]:
         if self.phase == Phase.VERIFYING:
@@ -264,6 +288,8 @@ class TaskControllerLogic:
         broken = violated(action.pre, self.state)
         if broken:
             return self._replan(f"precondition {' '.join(map(str, broken))} of {action} does not hold")
+        if not self.executor_up:
+            return self._wait_for_executor()
         self.seq += 1
         self.phase = Phase.EXECUTING
         self.history.append(f"dispatch {action}")

@@ -73,7 +73,8 @@ async def test_bad_goals_are_rejected_on_the_status_key_and_nothing_moves(router
     subs = await start(router, actors)
     for goal_id, text, fragment in (("g1", "(fly cup)", "unknown predicate 'fly'"),
                                     ("g2", "(poured teapot)", "unknown object 'teapot'"),
-                                    ("g3", "(poured cup", "not valid PDDL")):
+                                    ("g3", "(poured cup", "not valid PDDL"),
+                                    ("g3u", "(and (poured cup) (poured plastic_bottle))", "unsatisfiable")):
         router.put("task/goal", Goal(stamp=wall_stamp(), goal_id=goal_id, pddl=text))
         status = await next_of(subs["status"], TaskStatus, where=lambda s, g=goal_id: s.goal_id == g)
         assert status.state == "rejected" and fragment in status.detail

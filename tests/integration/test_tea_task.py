@@ -6,6 +6,12 @@ read by the test only; masses are not on the bus, so the water is seen only thro
 grounding's (poured cup)).
 
 The system is the one of deploy/systems/tea.toml (without the footstep planner: no walking here).
+Disturbances come through the bus (rpc/sim/disturb), as a person would cause them: the bottle slid
+10 cm while the arm reaches for it (followed without replanning, thesis Fig. 6.24), the bottle
+lifted off the table during reach_grasp and put back later (on-condition violated, arm stopped,
+replanning, waiting without a plan, completion, Fig. 6.25), bad goals (clear errors, nothing
+moves), and the executor killed mid-task under the supervisor (restarted, re-grounded, replanned,
+completed).
 """
 
 from __future__ import annotations
@@ -13,23 +19,31 @@ from __future__ import annotations
 import asyncio
 import json
 import os
+import signal
+import subprocess
+import sys
 import time
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from bus.session import Bus, Subscription, wall_stamp
+from deploy.supervisor import STATUS_SERVICE
 from domain.messages import (
     ActionCommand,
     ActionStatus,
     Disturbance,
     Goal,
+    JointState,
     SimTruth,
+    StatusRequest,
+    SupervisorStatus,
     SymbolState,
     TaskStatus,
 )
-from tests.integration.conftest import ActorProcesses, wait_alive
+from tests.integration.conftest import ActorProcesses, client_bus, wait_alive
 
 REPO = Path(__file__).resolve().parents[2]
 FIG_6_22 = [
@@ -74,13 +88,27 @@ def equivalent_to_fig_6_22(executed: list[str]) -> bool:
             and steps[4][1:] == [arm_of["plastic_bottle"], arm_of["cup"], "plastic_bottle", "cup"])
 
 
+TEA_ACTORS = ("sim", "sensors", "tracker", "grounding", "ik", "controller", "executor")
+
+
 async def start_tea(router: Bus, actors: ActorProcesses) -> None:
     system = tea_system()
-    for name in ("sim", "sensors", "tracker", "grounding", "ik", "controller", "executor"):
+    for name in TEA_ACTORS:
         actor = system[name]
         actors.start(actor["module"], name, json.dumps(actor.get("params", {})))
-    for name in ("sim", "sensors", "tracker", "grounding", "ik", "controller", "executor"):
+    for name in TEA_ACTORS:
         await wait_alive(router, name, timeout=90)
+
+
+def supervised_tea_system(endpoint: str) -> str:
+    """deploy/systems/tea.toml on the test's endpoint, without the footstep planner, restarting
+    quickly."""
+    text = (REPO / "deploy" / "systems" / "tea.toml").read_text()
+    text = text.replace('listen = ["tcp/127.0.0.1:7447"]', f'listen = ["{endpoint}"]')
+    blocks = text.split("[[actor]]")
+    kept = [b for b in blocks[1:] if 'name = "footstep"' not in b]
+    head = blocks[0].replace("[bus]", "[restart]\ninitial_s = 0.2\n\n[bus]")
+    return "[[actor]]".join([head, *kept])
 
 
 async def wait_tracked(symbols: Subscription, timeout: float = 60.0) -> SymbolState:
@@ -131,6 +159,10 @@ async def run_task(router: Bus, statuses: Subscription, commands: Subscription, 
         for t in tasks:
             t.cancel()
     return final, executed, reports, history
+
+
+def values_of(state: SymbolState) -> dict[str, bool]:
+    return dict(zip(state.atoms, (bool(v) for v in state.values), strict=True))
 
 
 def timeline(reports: list[ActionStatus]) -> list[dict]:
@@ -184,3 +216,105 @@ async def test_bottle_slid_during_reach_is_followed_without_replanning(router: B
     assert equivalent_to_fig_6_22(executed), executed
     grasp = next(r for r in reports if r.name == "reach_grasp" and r.state == "succeeded")
     assert "after 0 re-plans" not in grasp.detail, f"the executor did not follow the slid bottle: {grasp.detail}"
+
+
+async def test_bottle_lifted_during_reach_stops_the_arm_waits_and_completes_once_it_is_back(
+        router: Bus, actors: ActorProcesses) -> None:
+    """Thesis Fig. 6.25 / 6.23: a person lifts the bottle while the left arm reaches for it and puts
+    it back 8 s later."""
+    subs = {k: router.subscribe(key, capacity=1024) for k, key in
+            (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
+    symbols = router.subscribe("symbol/state", latest_only=True)
+    await start_tea(router, actors)
+    await wait_tracked(symbols)
+    lifted: list[float] = []
+
+    async def lift_bottle(cmd: ActionCommand) -> None:
+        if cmd.name == "reach_grasp" and "plastic_bottle" in cmd.args and not lifted:
+            await asyncio.sleep(0.8)  # the arm is on its way
+            await router.request("rpc/sim/disturb", Disturbance(
+                stamp=wall_stamp(), kind="lift", args={"object": "plastic_bottle", "height": 0.15, "duration": 8.0}),
+                timeout=10)
+            lifted.append(time.monotonic())
+
+    final, executed, reports, history = await run_task(router, subs["status"], subs["command"], subs["action"],
+                                                       on_action=lift_bottle)
+    print(json.dumps({"actions": timeline(reports), "task": [(s.state, s.detail) for s in history]}, indent=1))
+    assert lifted, "the bottle was never lifted"
+    causes = [s.replan_cause for s in history if s.replan_cause]
+    assert any("on-condition (on plastic_bottle table)" in c for c in causes), causes
+    stopped = [r for r in reports if r.name == "reach_grasp" and r.state == "stopped"]
+    assert stopped, "the reach for the lifted bottle was not stopped"
+    assert any(s.state == "waiting" for s in history), "the controller did not wait while no plan existed"
+    assert final.state == "succeeded", (f"task {final.state}: {final.detail}; executed {executed}; replans {causes}")
+    assert executed[-1] == "pour larm rarm plastic_bottle cup", executed
+
+
+async def test_bad_goals_are_clear_errors_and_nothing_moves(router: Bus, actors: ActorProcesses) -> None:
+    subs = {k: router.subscribe(key, capacity=256) for k, key in (("status", "task/status"), ("command", "exec/command"))}
+    joints = router.subscribe("sensor/joint_state", latest_only=True)
+    symbols = router.subscribe("symbol/state", latest_only=True)
+    await start_tea(router, actors)
+    await wait_tracked(symbols)
+    await asyncio.sleep(2.0)  # the head has turned down; the robot stands still
+    before = (await joints.get()).decode(JointState)
+    for goal_id, text, fragment, state in (
+            ("g1", "(boiled cup)", "unknown predicate 'boiled'", "rejected"),
+            ("g2", "(poured teapot)", "unknown object 'teapot'", "rejected"),
+            ("g3", "(and (poured cup) (poured plastic_bottle))", "unsatisfiable", "rejected")):  # the water is in one of them
+        router.put("task/goal", Goal(stamp=wall_stamp(), goal_id=goal_id, pddl=text))
+        async with asyncio.timeout(30):
+            while (status := (await subs["status"].get()).decode(TaskStatus)).goal_id != goal_id or status.state == "planning":
+                pass
+        assert status.state == state and fragment in status.detail, (status.state, status.detail)
+    await asyncio.sleep(2.0)
+    with pytest.raises(TimeoutError):
+        async with asyncio.timeout(0.5):
+            await subs["command"].get()
+    after = (await joints.get()).decode(JointState)
+    moved = float(np.max(np.abs(after.position - before.position)))
+    assert moved < 0.02, f"a joint moved {moved:.3f} rad"
+
+
+async def supervisor_status(bus: Bus) -> SupervisorStatus:
+    return await bus.request(STATUS_SERVICE, StatusRequest(stamp=wall_stamp()), timeout=2.0, expected=SupervisorStatus)
+
+
+async def test_executor_killed_mid_task_is_restarted_and_the_task_completes(endpoint: str, tmp_path: Path) -> None:
+    system = tmp_path / "tea.toml"
+    system.write_text(supervised_tea_system(endpoint))
+    supervisor = subprocess.Popen([sys.executable, "-m", "deploy.cli", "up", "--system", str(system), "--log-dir",
+                                   str(tmp_path / "logs")], cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        async with client_bus(endpoint, timeout=30) as bus:
+            subs = {k: bus.subscribe(key, capacity=1024) for k, key in
+                    (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
+            symbols = bus.subscribe("symbol/state", latest_only=True)
+            for name in TEA_ACTORS:
+                await wait_alive(bus, name, timeout=120)
+            await wait_tracked(symbols)
+            killed: list[int] = []
+
+            async def kill_executor(cmd: ActionCommand) -> None:
+                if cmd.name == "pick" and not killed:  # one item is in the hand
+                    await asyncio.sleep(0.3)
+                    pid = {a.name: a for a in (await supervisor_status(bus)).actors}["executor"].pid
+                    os.kill(pid, signal.SIGKILL)
+                    killed.append(pid)
+
+            final, executed, reports, history = await run_task(bus, subs["status"], subs["command"], subs["action"],
+                                                               on_action=kill_executor)
+            print(json.dumps({"actions": timeline(reports), "task": [(s.state, s.detail) for s in history]}, indent=1))
+            assert killed, "the executor was never killed"
+            executor = {a.name: a for a in (await supervisor_status(bus)).actors}["executor"]
+            assert executor.restarts >= 1 and executor.pid != killed[0]
+            assert any(s.state == "recovering" for s in history), [s.state for s in history]
+            causes = [s.replan_cause for s in history if s.replan_cause]
+            assert any("executor restarted" in c for c in causes), causes
+            assert final.state == "succeeded", (f"task {final.state}: {final.detail}; executed {executed}; replans {causes}")
+    finally:
+        supervisor.send_signal(signal.SIGTERM)
+        try:
+            supervisor.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            supervisor.kill()

@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 
 from domain.grounding.debounce import Debouncer
 from domain.grounding.grounder import HandObservation, ItemObservation, Observation, SymbolGrounder
-from domain.grounding.rules import RuleParams, holds, on_support, poured_after
+from domain.grounding.holding import Hold, grasp_begins, nearest_item
+from domain.grounding.rules import RuleParams, on_support, poured_after
 from domain.grounding.world import tea_world
 from domain.task.atoms import Atom
 from domain.task.model import load_task
@@ -39,8 +40,35 @@ def test_an_item_beside_the_table_at_its_height_is_not_on_it(x: float, y: float)
 
 
 @given(closed=st.floats(0, 1), distance=st.floats(0, 1), load=st.floats(0, 20))
-def test_grasp_needs_closure_proximity_and_load(closed: float, distance: float, load: float) -> None:
-    assert holds(closed, distance, load, P) == (closed >= 0.5 and distance <= 0.15 and load >= 0.2)
+def test_grasp_needs_fingers_stopped_on_something_proximity_and_load(closed: float, distance: float, load: float) -> None:
+    assert grasp_begins(closed, load, distance, P) == (0.5 <= closed < 0.8 and distance <= 0.15 and load >= 0.2)
+
+
+@given(offset=st.lists(st.floats(-0.2, 0.2), min_size=3, max_size=3), angle=st.floats(-3.1, 3.1),
+       hand=st.lists(st.floats(-1, 1), min_size=3, max_size=3))
+def test_a_held_item_turns_and_moves_with_the_hand(offset: list[float], angle: float, hand: list[float]) -> None:
+    c, s = np.cos(angle), np.sin(angle)
+    rz = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+    hold = Hold("cup", np.array(offset))
+    at = hold.item_position(np.array(hand), rz)
+    assert np.isclose(np.linalg.norm(at - np.array(hand)), np.linalg.norm(offset))
+    np.testing.assert_allclose(rz.T @ (at - np.array(hand)), offset, atol=1e-12)
+
+
+@given(loads=st.lists(st.floats(0, 10), min_size=1, max_size=12))
+def test_the_weight_baseline_is_the_mean_of_the_first_free_readings(loads: list[float]) -> None:
+    hold = Hold("cup", np.zeros(3))
+    for load in loads:
+        hold = hold.with_free_load(load, 5)
+    assert hold.baseline_ready(5) == (len(loads) >= 5)
+    assert np.isclose(hold.baseline_n, np.mean(loads[:5]))
+
+
+def test_the_nearest_free_item_is_the_one_grasped() -> None:
+    items = {"cup": np.array([0.5, -0.2, 0.8]), "plastic_bottle": np.array([0.5, 0.2, 0.8])}
+    assert nearest_item(np.array([0.45, -0.15, 0.8]), items, set())[0] == "cup"
+    assert nearest_item(np.array([0.45, -0.15, 0.8]), items, {"cup"})[0] == "plastic_bottle"
+    assert nearest_item(np.zeros(3), items, {"cup", "plastic_bottle"}) is None
 
 
 @given(previous=st.booleans(), at_grasp=st.floats(0, 10), change=st.floats(-10, 10))
@@ -96,36 +124,82 @@ def test_lifting_the_bottle_breaks_on_after_confirmation(grounder: SymbolGrounde
     assert observe(grounder, 0.7) == (on,)
 
 
-def test_grasp_then_pour_moves_water_from_bottle_to_cup(grounder: SymbolGrounder) -> None:
-    def hands(bottle_load: float, cup_load: float) -> dict:
-        return {"larm": HandObservation(BOTTLE_AT, 1.0, bottle_load), "rarm": HandObservation(CUP_AT, 1.0, cup_load)}
+HOLDING = 0.3
+"""Gripper closure of fingers stopped on a 6 cm item (the TALOS gripper closes to 0.25 on one)."""
 
-    for t in (0.0, 0.1):
-        observe(grounder, t, hands=hands(5.2, 1.0))
-    state = grounder.state
+
+def hand_at(position: np.ndarray, load: float, closed: float = HOLDING) -> HandObservation:
+    return HandObservation(np.asarray(position, dtype=float), closed, load)
+
+
+def test_grasp_lift_then_pour_moves_water_from_bottle_to_cup() -> None:
+    """Both items grasped on the table (loads pressed against it are not weight), lifted, then the
+    water changes hands; the items are hidden by the hands from the grasp on."""
+    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, RuleParams(closed_fraction=0.15), confirm=2, confirm_poured=2)
+    hidden = {"plastic_bottle": ItemObservation(BOTTLE_AT, False), "cup": ItemObservation(CUP_AT, False)}
+    g.update(Observation(0.0, {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)},
+                         {"larm": hand_at(BOTTLE_AT, 0.0, 0.0), "rarm": hand_at(CUP_AT, 0.0, 0.0)}))
+    t = 0.1
+    for _ in range(2):  # closed on the items, still on the table, pressing: 3 N of "load"
+        g.update(Observation(t, hidden, {"larm": hand_at(BOTTLE_AT, 3.0), "rarm": hand_at(CUP_AT, 3.0)}))
+        t += 0.1
+    state = g.state
     assert Atom("grasp", ("larm", "plastic_bottle")) in state and Atom("grasp", ("rarm", "cup")) in state
-    assert Atom("handempty", ("larm",)) not in state
+    assert Atom("handempty", ("larm",)) not in state and Atom("on", ("cup", "table")) in state
+    up = np.array([0, 0, 0.10])
+    for _ in range(8):  # lifted 10 cm: free weights 5.2 N and 1 N
+        g.update(Observation(t, hidden, {"larm": hand_at(BOTTLE_AT + up, 5.2), "rarm": hand_at(CUP_AT + up, 1.0)}))
+        t += 0.1
+    state = g.state
+    assert Atom("on", ("cup", "table")) not in state and Atom("on", ("plastic_bottle", "table")) not in state
     assert Atom("poured", ("plastic_bottle",)) in state and Atom("poured", ("cup",)) not in state
-    for t in (0.2, 0.3):
-        observe(grounder, t, hands=hands(0.3, 5.9))
-    state = grounder.state
+    assert g.holds["rarm"].baseline_n == pytest.approx(1.0)
+    for _ in range(3):
+        g.update(Observation(t, hidden, {"larm": hand_at(BOTTLE_AT + up, 0.3), "rarm": hand_at(CUP_AT + up, 5.9)}))
+        t += 0.1
+    state = g.state
     assert Atom("poured", ("cup",)) in state and Atom("poured", ("plastic_bottle",)) not in state
+    assert Atom("grasp", ("rarm", "cup")) in state
 
 
-def test_a_held_item_hidden_by_the_hand_stays_held_and_its_pour_is_still_sensed(grounder: SymbolGrounder) -> None:
-    """The camera loses a held item behind the hand: the grasp, the hand's non-emptiness and the
-    weight rule keep working from the hand alone."""
-    def obs(t: float, load: float, seen: bool) -> None:
-        items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT, seen)}
-        grounder.update(Observation(t, items, {"larm": HandObservation(BOTTLE_AT + [0, 0, 0.5], 0.0, 0.0),
-                                               "rarm": HandObservation(CUP_AT, 1.0, load)}))
+def test_pressing_a_held_item_on_the_table_is_not_pouring() -> None:
+    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, confirm=1, confirm_poured=1)
+    items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)}
+    for t, load in enumerate([0.5, 6.0, 9.0, 0.5, 12.0]):
+        g.update(Observation(float(t), items, {"larm": FREE_HANDS["larm"], "rarm": hand_at(CUP_AT, load, 0.6)}))
+    assert Atom("grasp", ("rarm", "cup")) in g.state and Atom("poured", ("cup",)) not in g.state
 
-    for t in (0.0, 0.1):
-        obs(t, 1.0, True)
-    assert Atom("grasp", ("rarm", "cup")) in grounder.state and Atom("handempty", ("rarm",)) not in grounder.state
-    for t in (0.2, 0.3, 0.4):
-        obs(t, 1.0, False)  # hidden
-    assert Atom("grasp", ("rarm", "cup")) in grounder.state and Atom("handempty", ("rarm",)) not in grounder.state
-    for t in (0.5, 0.6):
-        obs(t, 5.9, False)  # water poured in while hidden
-    assert Atom("poured", ("cup",)) in grounder.state
+
+def test_a_gripper_closing_on_nothing_or_opening_ends_the_hold() -> None:
+    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, confirm=1)
+    items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)}
+    g.update(Observation(0.0, items, {"rarm": hand_at(CUP_AT, 1.0, 0.6)}))
+    assert Atom("grasp", ("rarm", "cup")) in g.state
+    g.update(Observation(0.1, items, {"rarm": hand_at(CUP_AT + [0, 0, 0.1], 0.0, 0.6)}))  # no load: still held
+    assert Atom("grasp", ("rarm", "cup")) in g.state
+    g.update(Observation(0.2, items, {"rarm": hand_at(CUP_AT, 0.0, 1.0)}))  # slipped out: the fingers close
+    assert Atom("grasp", ("rarm", "cup")) not in g.state and Atom("handempty", ("rarm",)) in g.state
+    g.update(Observation(0.3, items, {"rarm": hand_at(CUP_AT, 1.0, 0.6)}))
+    g.update(Observation(0.4, items, {"rarm": hand_at(CUP_AT, 1.0, 0.0)}))  # opened
+    assert Atom("grasp", ("rarm", "cup")) not in g.state
+
+
+def test_an_item_hidden_by_an_empty_hand_keeps_its_atoms_until_the_hand_leaves() -> None:
+    """The track of an item the hand is closing in on sinks (the hand hides its top): within
+    occluded_within_m of an empty hand it is not evidence; farther away it is."""
+    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, RuleParams(occluded_within_m=0.2), confirm=1)
+    on = Atom("on", ("cup", "table"))
+    sunk = CUP_AT - [0, 0, 0.08]
+
+    def seen(t: float, cup: np.ndarray, hand: np.ndarray) -> None:
+        g.update(Observation(t, {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(cup)},
+                             {"larm": FREE_HANDS["larm"], "rarm": hand_at(hand, 0.0, 0.0)}))
+
+    seen(0.0, sunk, CUP_AT + [-0.15, 0, 0])  # the hand at the cup: the sunk track is ignored
+    assert on in g.state
+    seen(0.1, sunk, CUP_AT + [-0.4, 0, 0])  # the hand is away: the cup really is low
+    assert on not in g.state

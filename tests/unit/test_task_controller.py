@@ -13,6 +13,7 @@ from domain.task.atoms import Atom, violated
 from domain.task.controller import (
     ActionFinished,
     Dispatch,
+    ExecutorBack,
     ExecutorLost,
     ExecutorStopped,
     GoalGiven,
@@ -167,7 +168,11 @@ def test_executor_lost_mid_action_replans_from_the_grounded_state(tea, planner) 
     world.finish()
     world.running = None  # the executor process died mid-action
     world.feed(ExecutorLost(world.time))
-    assert world.running is not None  # a fresh plan was dispatched
+    assert world.running is None and world.logic.phase == Phase.RECOVERING  # nothing sent into the void
+    world.sense()
+    assert world.running is None
+    world.feed(ExecutorBack(world.time))  # restarted by the supervisor
+    assert world.running is not None  # a fresh plan from the re-grounded state was dispatched
     world.run_to_end()
     assert world.logic.phase == Phase.SUCCEEDED
 
