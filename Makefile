@@ -21,7 +21,7 @@ $(STAMP): pyproject.toml
 setup: $(STAMP)
 
 demo: $(STAMP)
-	$(VENV)/bin/python -m deploy.demo
+	$(VENV)/bin/python -m deploy.demo --system deploy/systems/tea.toml --seconds 300
 
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest -q

@@ -362,6 +362,8 @@ class ExecutorActor(Actor):
                 stamp=wall_stamp(), arm=side, kind=kind, target=_pose_msg(target),
                 params={"speed": float(self.params["speed"]), **extra}),
                 timeout=float(self.params["ik_timeout_s"]), expected=ArmMotionPlan)
+        self.log.info("ik_plan", side=side, kind=kind, feasible=plan.feasible, residual_m=round(plan.residual_m, 4),
+                      residual_rad=round(plan.residual_rad, 3), compute_s=round(plan.compute_time_s, 3))
         if not plan.feasible:
             raise ActionFailed(f"IK {kind} for the {side} arm is infeasible: {plan.reason}")
         return plan
@@ -464,6 +466,7 @@ class ExecutorActor(Actor):
         aim = pre
         for k in range(int(self.params["corrections"])):  # servo the hand onto the pre-grasp pose
             error = self._tool(side)[:3, 3] - pre[:3, 3]
+            self.log.info("pregrasp_correction", item=a.item, step=k, error_m=np.round(error, 3).tolist())
             if float(np.linalg.norm(error)) < float(self.params["correct_below_m"]):
                 break
             aim = translated(aim, -error * float(self.params["compensation"]))  # aim off by what is missing

@@ -59,6 +59,9 @@ def build_robot_spec(params: RobotParams | None = None) -> mujoco.MjSpec:
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.noslip_iterations = 0
+    # friction as stiff as the normal force: with the default ratio of 1 a held cup crept out of the
+    # fingers at ~2 mm/s and fell within 10 s; at 100 it creeps ~0.1 mm/s (tests/scenario/test_sim_grasp.py)
+    spec.option.impratio = p.impratio
     base = spec.body(talos.BASE_FRAME)
     base.add_freejoint(name="base_free")
 
@@ -72,7 +75,7 @@ def build_robot_spec(params: RobotParams | None = None) -> mujoco.MjSpec:
         for body in spec.bodies:
             if body.name.startswith(f"gripper_{side}_"):
                 for geom in body.geoms:
-                    geom.friction = [p.finger_friction, 0.02, 0.001]
+                    geom.friction = [p.finger_friction, p.finger_torsional_m, 0.001]
                     geom.condim = 4
 
     for joint in spec.joints:

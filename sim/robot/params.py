@@ -27,7 +27,9 @@ class RobotParams:
 
     armature [kg m^2], damping [N m s/rad] added to every actuated joint; kp [N m/rad] and
     kv [N m s/rad] of the position servos, per joint group; gripper_kp [N m/rad] and
-    gripper_force [N m] of the finger servo; finger_friction: sliding friction of the finger geoms.
+    gripper_force [N m] of the finger servo; finger_friction: sliding friction of the finger geoms,
+    finger_torsional_m [m] their torsional friction (a finger pad's contact patch); impratio [-]:
+    MuJoCo's frictional-to-normal impedance ratio (friction stiffness; holds grasped items).
     """
 
     armature: float = 0.1
@@ -43,4 +45,6 @@ class RobotParams:
     gripper_armature: float = 0.01
     gripper_damping: float = 0.05
     finger_friction: float = 1.5
+    finger_torsional_m: float = 0.05
+    impratio: float = 100.0
     sole_friction: float = 1.0

@@ -86,11 +86,15 @@ def test_gripper_closes_on_the_object_and_it_rises_with_the_hand(
     offset_after = lifted - np.array(truth.frames[f"hand:{side}"].position)
     assert not truth.fallen
     assert lifted[2] - before[2] > 0.12, f"{obj} rose only {lifted[2] - before[2]:.3f} m"
-    assert np.linalg.norm(offset_after - offset_before) < 0.02  # it moved with the hand
-    # it stays in the hand: still there after another second
-    world.run(1.0)
-    later = np.array(world.truth().objects[obj].position)
+    # it moved with the hand (the cup, held 7 mm below its rim, turns in the fingers by ~2.5 cm once as its weight comes on)
+    assert np.linalg.norm(offset_after - offset_before) < 0.03
+    # it stays in the hand, as long as a task holds it (a grasp, a second arm's reach and a pour)
+    world.run(20.0)
+    truth = world.truth()
+    later = np.array(truth.objects[obj].position)
     assert later[2] - before[2] > 0.12
+    crept = np.linalg.norm(later - np.array(truth.frames[f"hand:{side}"].position) - offset_after)
+    assert crept < 0.01, f"{obj} crept {crept * 1e3:.1f} mm out of the fingers in 20 s"
     # and the hand lets go on the drop disturbance: the object falls
     world.disturb("drop", side=side)
     world.run(1.0)
