@@ -3,7 +3,8 @@ sensors (thesis Fig. 6.2, Fig. 6.20 step 1) and publishes the symbolic state on 
 
 Inputs: tracked objects (percept/object/<name>), joint states (gripper closure, hand positions by
 forward kinematics from the estimated base pose on state/odometry), and the wrist force sensors
-(held load = |f| - |f| of the empty hand, measured at start). Rules: `domain.grounding`; a held
+(held load = |f| - |f| of the empty hand, measured at start; a weight only while the arm and
+torso joints are still, below `still_rad_s`). Rules: `domain.grounding`; a held
 item is placed by the hand's kinematics, not by its (occluded) track.
 """
 
@@ -50,6 +51,7 @@ class GroundingActor(Actor):
         "empty_fraction": 0.8,
         "confirm_poured": 4,
         "occluded_within_m": 0.0,
+        "still_rad_s": 0.05,
     }
 
     async def setup(self) -> None:
@@ -108,7 +110,9 @@ class GroundingActor(Actor):
             grip = self.joints.position[index[talos.GRIPPER_JOINTS[side]]] if talos.GRIPPER_JOINTS[side] in index else 0.0
             closed = float(np.clip(grip / GRIPPER_CLOSED_RAD, 0.0, 1.0))
             load = max(0.0, self.wrist_norm[side] - float(np.mean(self.baseline[side])))
-            hands[arm] = HandObservation(poses[side][0], closed, load, poses[side][1])
+            moving = any(abs(float(self.joints.velocity[index[j]])) > float(self.params["still_rad_s"])
+                         for j in (*talos.TORSO_JOINTS, *talos.ARM_JOINTS[side]) if j in index)
+            hands[arm] = HandObservation(poses[side][0], closed, load, poses[side][1], moving)
         return hands
 
     def _tick(self) -> None:

@@ -30,13 +30,15 @@ class ItemObservation:
 
 @dataclass(frozen=True)
 class HandObservation:
-    """One hand: position [m] and rotation (world, from kinematics), gripper closure 0..1 [-], and
-    the wrist load [N] above the unloaded hand's reading."""
+    """One hand: position [m] and rotation (world, from kinematics), gripper closure 0..1 [-], the
+    wrist load [N] above the unloaded hand's reading, and whether the arm is moving (its load is
+    then not a weight: accelerations add to it)."""
 
     position: np.ndarray
     gripper_closed: float
     load_n: float
     rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
+    moving: bool = False
 
 
 @dataclass(frozen=True)
@@ -159,7 +161,7 @@ class SymbolGrounder:
                 continue
             free = not any(on_support(positions[hold.item], self.world.items[hold.item], s, p)
                            for s in self.world.supports.values()) if hold.item in self.world.items else False
-            if not free:  # resting on (or pressed against) a support: its load is not its weight
+            if not free or obs.hands[arm].moving:  # on (or pressed against) a support, or accelerated: no weight
                 continue
             load = obs.hands[arm].load_n
             if not hold.baseline_ready(p.settle_samples):

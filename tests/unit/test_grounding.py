@@ -203,3 +203,22 @@ def test_an_item_hidden_by_an_empty_hand_keeps_its_atoms_until_the_hand_leaves()
     assert on in g.state
     seen(0.1, sunk, CUP_AT + [-0.4, 0, 0])  # the hand is away: the cup really is low
     assert on not in g.state
+
+
+def test_a_moving_arm_s_load_is_not_weight() -> None:
+    """Accelerating the arm loads the wrist (8-9 N seen while the other arm swung the torso): no
+    pouring is sensed from it, nor does it enter the baseline."""
+    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, confirm=1, confirm_poured=1)
+    items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)}
+    up = CUP_AT + [0, 0, 0.1]
+    g.update(Observation(0.0, items, {"rarm": hand_at(CUP_AT, 1.0, 0.6)}))
+    for t in range(1, 4):
+        g.update(Observation(float(t), items, {"rarm": HandObservation(up, 0.6, 9.0, moving=True)}))
+    assert g.holds["rarm"].baseline_n is None and Atom("poured", ("cup",)) not in g.state
+    for t in range(4, 10):
+        g.update(Observation(float(t), items, {"rarm": HandObservation(up, 0.6, 1.0)}))
+    g.update(Observation(10.0, items, {"rarm": HandObservation(up, 0.6, 9.0, moving=True)}))
+    assert g.holds["rarm"].baseline_n == pytest.approx(1.0) and Atom("poured", ("cup",)) not in g.state
+    g.update(Observation(11.0, items, {"rarm": HandObservation(up, 0.6, 5.9)}))
+    assert Atom("poured", ("cup",)) in g.state
