@@ -104,9 +104,13 @@ class ExecutorActor(Actor):
         "pregrasp_m": 0.10,
         "corrections": 2,
         "correct_below_m": 0.015,
+        "grasp_correct_below_m": 0.01,
         "compensation": 0.0,
-        "pour_spot": [0.46, -0.04, 0.88],
-        "pour_clearance_m": 0.02,
+        "pour_spot": [0.48, -0.12, 0.88],
+        "pour_clearances_m": [0.05, 0.12, 0.2],
+        "pour_tilt_rad": 1.2,
+        "pour_lift_m": 0.05,
+        "holding_torso_weight": 30.0,
         "pour_hold_s": 1.5,
         "speed": 0.5,
         "settle_s": 0.3,
@@ -357,6 +361,9 @@ class ExecutorActor(Actor):
 
     # -- motions -----------------------------------------------------------------------------------
     async def _plan(self, side: str, kind: str, target: np.ndarray, clock: PmeClock, **extra: Any) -> ArmMotionPlan:
+        if any(s != side for s in self.holding.values()):
+            # the other hand holds an item: keep the torso (which carries it) nearly still
+            extra.setdefault("torso_weight", float(self.params["holding_torso_weight"]))
         with clock.phase("planning"):
             plan = await self.request(IK_PLAN, ArmMotionRequest(
                 stamp=wall_stamp(), arm=side, kind=kind, target=_pose_msg(target),
@@ -438,10 +445,12 @@ class ExecutorActor(Actor):
         return target, centre, replans
 
     async def _go_home(self, side: str, clock: PmeClock) -> None:
-        """Bring the arm (and the torso) back to the start posture, the other arm staying put."""
+        """Bring the arm (and the torso, unless the other hand holds an item the torso carries) back
+        to the start posture, the other arm staying put."""
         if self.home is None:
             raise ActionFailed("no start posture known")
-        names = tuple(n for n in self.home if n in talos.TORSO_JOINTS or n in talos.ARM_JOINTS[side])
+        torso = not any(s != side for s in self.holding.values())
+        names = tuple(n for n in self.home if (torso and n in talos.TORSO_JOINTS) or n in talos.ARM_JOINTS[side])
         with clock.phase("execution"):
             ack = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
                 stamp=wall_stamp(), command_id=f"home-{side}", names=names, times_s=np.array([2.0]),
@@ -484,6 +493,18 @@ class ExecutorActor(Actor):
         _, centre, replans = await self._follow(
             a, side, lambda c: translated(grasp, c + offset - grasp[:3, 3] + shift),
             "grasp", clock, FeedbackParams(feedback.threshold_m, replans, feedback.period_s), centre, replans)
+        at = translated(grasp, centre + offset - grasp[:3, 3])
+        for k in range(int(self.params["corrections"])):  # servo the open hand onto the grasp point
+            error = self._tool(side)[:3, 3] - at[:3, 3]
+            self.log.info("grasp_correction", item=a.item, step=k, error_m=np.round(error, 3).tolist())
+            if float(np.linalg.norm(error)) < float(self.params["grasp_correct_below_m"]):
+                break
+            try:
+                plan = await self._plan(side, "reach", at, clock)
+            except ActionFailed as exc:
+                self.log.info("correction_skipped", reason=str(exc))
+                break
+            await self._move(plan, f"correct-grasp-{a.item}-{k}", clock)
         miss = float(np.linalg.norm(self._tool(side)[:3, 3] - (centre + offset)))
         await self._grip(side, True, clock)
         self._remember_hold(a.item, side, centre)  # the hand now hides much of the item from the camera
@@ -525,20 +546,32 @@ class ExecutorActor(Actor):
         pour_side, hold_side = ARM_SIDES[a.pour_arm], ARM_SIDES[a.hold_arm]
         source, target = ITEMS[a.from_item], ITEMS[a.to_item]
         spot = np.asarray(self.params["pour_spot"], dtype=float)
-        clearance = float(self.params["pour_clearance_m"])
+        clearance = float(self.params["pour_clearances_m"][0])
+        tilt, lift = float(self.params["pour_tilt_rad"]), float(self.params["pour_lift_m"])
         cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
-        placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot, clearance)
+        placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot, clearance,
+                            tilt, lift)
         plan = await self._plan(hold_side, "reach", placed.hold_tool, clock)
         await self._move(plan, f"pour-hold-{a.to_item}", clock)
-        # the cup is where the hand has it now, not where it was sent: place the bottle over it
+        # the cup is where the hand has it now, not where it was sent: place the bottle beside it
         cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
-        placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, cup, clearance)
-        plan = await self._plan(pour_side, "reach", placed.pour_tool, clock)
-        await self._move(plan, f"pour-above-{a.to_item}", clock)
+        plan = None
+        for k, height in enumerate(self.params["pour_clearances_m"]):  # lowest first; higher clears the cup hand
+            placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, cup,
+                                float(height), tilt, lift)
+            try:
+                plan = await self._plan(pour_side, "reach", placed.pour_tool, clock)
+                break
+            except ActionFailed as exc:
+                if k == len(self.params["pour_clearances_m"]) - 1:
+                    raise
+                self.log.info("pour_placement_refused", clearance_m=height, reason=str(exc))
+        await self._move(plan, f"pour-beside-{a.to_item}", clock)
         upright = self._tool(pour_side)
-        spout = self._held(a.from_item, pour_side) + np.array([0.0, 0.0, source.half_height_m])
+        pivot = self._held(a.from_item, pour_side) - np.array([0.0, 0.0, source.half_height_m])  # its bottom
         tilt_axis = [1.0, 0.0, 0.0] if pour_side == "left" else [-1.0, 0.0, 0.0]  # the top leans toward the other hand
-        plan = await self._plan(pour_side, "pour", translated(upright, spout - upright[:3, 3]), clock, tilt_axis=tilt_axis)
+        plan = await self._plan(pour_side, "pour", translated(upright, pivot - upright[:3, 3]), clock,
+                                tilt_axis=tilt_axis, tilt_rad=tilt, lift_m=lift)
         await self._move(plan, f"pour-tilt-{a.from_item}", clock)
         await self._wait_until(self._sim_time() + float(self.params["pour_hold_s"]), clock)
         plan = await self._plan(pour_side, "reach", upright, clock)

@@ -3,8 +3,8 @@ avoidance, `domain.ik`) and answers with a timed joint trajectory and its predic
 (q_M of its parameters, eq. 7.1) and duration, on rpc/ik/plan.
 
 Kinds: "reach" (the hand's tool frame to `target`), "approach" (straight in to `target` along the
-tool's approach axis from a pre-grasp 10 cm back), "pour" (lift the held object and tilt it about
-the world x axis around the spout point `target.position`). Parameters N_collision, N_traj and
+tool's approach axis from a pre-grasp 10 cm back), "pour" (lift the held object by `lift_m` and tilt it
+by `tilt_rad` about `tilt_axis` around the pivot point `target.position`). Parameters N_collision, N_traj and
 speed change at run time on param/ik; a request may override them for itself.
 """
 
@@ -67,7 +67,7 @@ class IkActor(Actor):
     def _ik_params(self, overrides: dict[str, Any]) -> IkParams:
         values = {"n_collision": self.params["n_collision"], "n_traj": self.params["n_traj"]}
         values.update({k: v for k, v in overrides.items() if k in ("n_collision", "n_traj", "n_max", "margin_m",
-                                                                    "time_limit_s")})
+                                                                    "time_limit_s", "torso_weight")})
         return IkParams(**values)
 
     async def _plan(self, request: ArmMotionRequest) -> ArmMotionPlan | ErrorReply:
@@ -115,7 +115,10 @@ class IkActor(Actor):
                 problem = TrajectoryProblem(arm, reach_path(frame_pose(q_init, arm), target), q_init)
             else:
                 tilt = np.asarray(request.params.get("tilt_axis", [1.0, 0.0, 0.0]), dtype=float)
-                problem = TrajectoryProblem(arm, pouring_path(frame_pose(q_init, arm), target.translation, tilt), q_init)
+                path = pouring_path(frame_pose(q_init, arm), target.translation, tilt,
+                                    lift_m=float(request.params.get("lift_m", 0.05)),
+                                    tilt_rad=float(request.params.get("tilt_rad", 1.2)))
+                problem = TrajectoryProblem(arm, path, q_init)
             return plan_motion(problem, params, speed)
         except DomainError as exc:
             return str(exc)

@@ -130,11 +130,21 @@ class SymbolGrounder:
         return any(arm not in self._holds and float(np.linalg.norm(p - np.asarray(h.position))) < r
                    for arm, h in obs.hands.items() for p in places)
 
+    def _inside_a_support(self, name: str, position: np.ndarray) -> bool:
+        """A track whose item would be sunk into a support (its bottom below the top by more than
+        z_tolerance_m, inside the outline) is physically impossible: the track slid onto what hides
+        the item (an arm in the line of sight), so it is not evidence."""
+        item, p = self.world.items[name], self.params
+        bottom = float(position[2]) - item.bottom_offset_m
+        return any(all(abs(c - o) <= h for c, o, h in zip(position[:2], s.center, s.half_extents, strict=True))
+                   and bottom < s.top_z - p.z_tolerance_m for s in self.world.supports.values())
+
     def _evaluate(self, obs: Observation) -> dict[Atom, bool]:
         p = self.params
         trusted = {name: np.asarray(seen.position, dtype=float) for name, seen in obs.items.items()
                    if seen.valid and name in self.world.items
-                   and not self._occluded(name, np.asarray(seen.position, dtype=float), obs)}
+                   and not self._occluded(name, np.asarray(seen.position, dtype=float), obs)
+                   and not self._inside_a_support(name, np.asarray(seen.position, dtype=float))}
         self._last_seen.update(trusted)
         self._update_holds(obs)
         positions = dict(trusted)

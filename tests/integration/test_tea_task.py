@@ -57,15 +57,13 @@ FIG_6_22 = [
 the cup first is an equivalent plan."""
 TASK_TIMEOUT_S = 150.0
 
-pytestmark = [
-    pytest.mark.slow,
-    pytest.mark.skipif(
-        not os.environ.get("HYOKA_TEA_E2E"),
-        reason="the tea task does not complete yet (docs/executor.md, 'State'): grasps land 1-7 cm off "
-               "under the walking controller and the tracker loses or misplaces held items; run with "
-               "HYOKA_TEA_E2E=1",
-    ),
-]
+pytestmark = [pytest.mark.slow]
+completes = pytest.mark.skipif(
+    not os.environ.get("HYOKA_TEA_E2E"),
+    reason="the tea task does not complete reliably yet (docs/executor.md, 'State'): grasps land 1-3 cm off "
+           "under the walking controller's balancing and held items slip in the pour; run with HYOKA_TEA_E2E=1",
+)
+"""The tests that need the whole task to complete; the bad-goal test runs always."""
 
 
 def tea_system() -> dict[str, dict]:
@@ -171,6 +169,7 @@ def timeline(reports: list[ActionStatus]) -> list[dict]:
              "M_s": round(r.t_planning_s, 2), "E_s": round(r.t_execution_s, 2), "detail": r.detail} for r in done]
 
 
+@completes
 async def test_tea_task_pours_water_into_the_cup_with_the_thesis_plan(router: Bus, actors: ActorProcesses) -> None:
     subs = {k: router.subscribe(key, capacity=1024) for k, key in
             (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
@@ -189,6 +188,7 @@ async def test_tea_task_pours_water_into_the_cup_with_the_thesis_plan(router: Bu
     assert truth.objects["cup"].position[2] > 0.7, "the cup is not held above the table at the end"
 
 
+@completes
 async def test_bottle_slid_during_reach_is_followed_without_replanning(router: Bus, actors: ActorProcesses) -> None:
     subs = {k: router.subscribe(key, capacity=1024) for k, key in
             (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
@@ -218,6 +218,7 @@ async def test_bottle_slid_during_reach_is_followed_without_replanning(router: B
     assert "after 0 re-plans" not in grasp.detail, f"the executor did not follow the slid bottle: {grasp.detail}"
 
 
+@completes
 async def test_bottle_lifted_during_reach_stops_the_arm_waits_and_completes_once_it_is_back(
         router: Bus, actors: ActorProcesses) -> None:
     """Thesis Fig. 6.25 / 6.23: a person lifts the bottle while the left arm reaches for it and puts
@@ -280,6 +281,7 @@ async def supervisor_status(bus: Bus) -> SupervisorStatus:
     return await bus.request(STATUS_SERVICE, StatusRequest(stamp=wall_stamp()), timeout=2.0, expected=SupervisorStatus)
 
 
+@completes
 async def test_executor_killed_mid_task_is_restarted_and_the_task_completes(endpoint: str, tmp_path: Path) -> None:
     system = tmp_path / "tea.toml"
     system.write_text(supervised_tea_system(endpoint))

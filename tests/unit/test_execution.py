@@ -94,20 +94,29 @@ def test_bad_geometry_input_is_refused() -> None:
         lifted(np.eye(4), math.inf)
 
 
-def test_pour_places_the_cup_at_the_spot_and_the_bottle_top_over_its_opening() -> None:
+@given(tilt=st.floats(0.9, 1.4), clearance=st.floats(0.0, 0.15), dx=st.floats(-0.1, 0.1))
+def test_pour_places_the_cup_at_the_spot_and_the_tilted_bottle_top_over_its_opening(
+        tilt: float, clearance: float, dx: float) -> None:
     bottle, cup = ITEMS["plastic_bottle"], ITEMS["cup"]
-    cup_c, bottle_c = np.array([0.5, -0.22, 0.92]), np.array([0.5, 0.22, 0.93])
+    cup_c, bottle_c = np.array([0.5, -0.22, 0.92]), np.array([0.5 + dx, 0.22, 0.93])
     hold_tool = side_grasp(cup_c, cup, "right", np.zeros(2))
     pour_tool = side_grasp(bottle_c, bottle, "left", np.zeros(2))
     spot = np.array([0.45, -0.05, 0.9])
-    placed = pour_poses(hold_tool, cup_c, cup, pour_tool, bottle_c, bottle, spot, clearance_m=0.02)
+    placed = pour_poses(hold_tool, cup_c, cup, pour_tool, bottle_c, bottle, spot, clearance, tilt, lift_m=0.05)
     # hands keep their orientation and move with the items they hold
     assert np.allclose(placed.hold_tool[:3, :3], hold_tool[:3, :3])
     assert np.allclose(placed.hold_tool[:3, 3] - hold_tool[:3, 3], spot - cup_c)
     bottle_after = bottle_c + (placed.pour_tool[:3, 3] - pour_tool[:3, 3])
-    assert np.allclose(bottle_after[:2], spot[:2])  # straight above the cup
-    assert bottle_after[2] - bottle.half_height_m == pytest.approx(spot[2] + cup.half_height_m + 0.02)
-    assert np.allclose(placed.spout, bottle_after + [0, 0, bottle.half_height_m])
+    assert np.allclose(bottle_after, placed.pivot + [0, 0, bottle.half_height_m])  # the pivot is its bottom
+    # beside the cup, on the bottle's side, clear of it
+    gap = np.linalg.norm(bottle_after[:2] - spot[:2])
+    assert gap > bottle.radius_m + cup.radius_m
+    # lifted and tilted about its bottom toward the cup: the top is over the cup's axis, above the rim
+    toward = np.append((spot[:2] - bottle_after[:2]) / gap, 0.0)
+    axis = math.sin(tilt) * toward + math.cos(tilt) * np.array([0, 0, 1.0])
+    top = placed.pivot + [0, 0, 0.05] + axis * 2 * bottle.half_height_m
+    assert np.allclose(top[:2], spot[:2], atol=1e-9)
+    assert top[2] == pytest.approx(spot[2] + cup.half_height_m + clearance)
 
 
 @given(moved=st.floats(0.0, 0.2), done=st.integers(0, 8))

@@ -188,20 +188,20 @@ def test_a_gripper_closing_on_nothing_or_opening_ends_the_hold() -> None:
 
 
 def test_an_item_hidden_by_an_empty_hand_keeps_its_atoms_until_the_hand_leaves() -> None:
-    """The track of an item the hand is closing in on sinks (the hand hides its top): within
+    """The track of an item the hand is closing in on drifts (the hand hides it): within
     occluded_within_m of an empty hand it is not evidence; farther away it is."""
     model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
     g = SymbolGrounder(WORLD, model.all_atoms(), model.init, RuleParams(occluded_within_m=0.2), confirm=1)
     on = Atom("on", ("cup", "table"))
-    sunk = CUP_AT - [0, 0, 0.08]
+    drifted = CUP_AT + [0, 0, 0.08]
 
     def seen(t: float, cup: np.ndarray, hand: np.ndarray) -> None:
         g.update(Observation(t, {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(cup)},
                              {"larm": FREE_HANDS["larm"], "rarm": hand_at(hand, 0.0, 0.0)}))
 
-    seen(0.0, sunk, CUP_AT + [-0.15, 0, 0])  # the hand at the cup: the sunk track is ignored
+    seen(0.0, drifted, CUP_AT + [-0.15, 0, 0])  # the hand at the cup: the drifted track is ignored
     assert on in g.state
-    seen(0.1, sunk, CUP_AT + [-0.4, 0, 0])  # the hand is away: the cup really is low
+    seen(0.1, drifted, CUP_AT + [-0.4, 0, 0])  # the hand is away: the cup really is up
     assert on not in g.state
 
 
@@ -222,3 +222,17 @@ def test_a_moving_arm_s_load_is_not_weight() -> None:
     assert g.holds["rarm"].baseline_n == pytest.approx(1.0) and Atom("poured", ("cup",)) not in g.state
     g.update(Observation(11.0, items, {"rarm": HandObservation(up, 0.6, 5.9)}))
     assert Atom("poured", ("cup",)) in g.state
+
+
+def test_a_track_sunk_into_the_table_is_not_evidence() -> None:
+    """An arm in the line of sight pulled tracks 15 cm down into the table top: impossible, so the
+    item's atoms keep their values; an item really lifted or moved off the table still counts."""
+    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, confirm=1)
+    on = Atom("on", ("plastic_bottle", "table"))
+    g.update(Observation(0.0, {"plastic_bottle": ItemObservation(BOTTLE_AT - [0.06, 0.09, 0.16])}, FREE_HANDS))
+    assert on in g.state
+    g.update(Observation(0.1, {"plastic_bottle": ItemObservation(BOTTLE_AT + [0, 0, 0.15])}, FREE_HANDS))
+    assert on not in g.state
+    g.update(Observation(0.2, {"plastic_bottle": ItemObservation(np.array([0.2, 0.2, 0.1]))}, FREE_HANDS))  # on the floor
+    assert on not in g.state and Atom("on", ("cup", "table")) in g.state
