@@ -98,21 +98,24 @@ class ExecutorActor(Actor):
         "replan_threshold_m": 0.03,
         "max_replans": 5,
         "feedback_period_s": 0.1,
-        "lift_m": 0.10,
+        "lift_m": 0.15,
         "settle_lift_m": 0.02,
         "withdraw_m": 0.10,
         "pregrasp_m": 0.10,
         "corrections": 2,
         "correct_below_m": 0.015,
-        "grasp_correct_below_m": 0.01,
+        "grasp_standoff_m": 0.012,
+        "grasp_corrections": 1,
+        "grasp_correct_below_m": 0.015,
         "compensation": 0.0,
         "pour_spot": [0.48, -0.12, 0.88],
-        "pour_clearances_m": [0.05, 0.12, 0.2],
+        "pour_clearances_m": [0.2, 0.28, 0.12],
         "pour_tilt_rad": 1.2,
         "pour_lift_m": 0.05,
         "holding_torso_weight": 30.0,
         "pour_hold_s": 1.5,
         "speed": 0.5,
+        "holding_speed": 0.3,
         "settle_s": 0.3,
         "perception_timeout_s": 5.0,
         "fresh_s": 1.0,
@@ -361,13 +364,23 @@ class ExecutorActor(Actor):
 
     # -- motions -----------------------------------------------------------------------------------
     async def _plan(self, side: str, kind: str, target: np.ndarray, clock: PmeClock, **extra: Any) -> ArmMotionPlan:
-        if any(s != side for s in self.holding.values()):
-            # the other hand holds an item: keep the torso (which carries it) nearly still
-            extra.setdefault("torso_weight", float(self.params["holding_torso_weight"]))
+        if any(s != side for s in self.holding.values()) and "torso_weight" not in extra:
+            # the other hand holds an item: keep the torso (which carries it) nearly still if the
+            # arm can do without it; else let the torso help (the held item is carried along)
+            try:
+                return await self._plan_once(side, kind, target, clock,
+                                             torso_weight=float(self.params["holding_torso_weight"]), **extra)
+            except ActionFailed as exc:
+                self.log.info("torso_freed", side=side, kind=kind, reason=str(exc))
+        return await self._plan_once(side, kind, target, clock, **extra)
+
+    async def _plan_once(self, side: str, kind: str, target: np.ndarray, clock: PmeClock,
+                         **extra: Any) -> ArmMotionPlan:
         with clock.phase("planning"):
             plan = await self.request(IK_PLAN, ArmMotionRequest(
                 stamp=wall_stamp(), arm=side, kind=kind, target=_pose_msg(target),
-                params={"speed": float(self.params["speed"]), **extra}),
+                params={"speed": float(self.params["holding_speed" if side in self.holding.values() else "speed"]),
+                        **extra}),
                 timeout=float(self.params["ik_timeout_s"]), expected=ArmMotionPlan)
         self.log.info("ik_plan", side=side, kind=kind, feasible=plan.feasible, residual_m=round(plan.residual_m, 4),
                       residual_rad=round(plan.residual_rad, 3), compute_s=round(plan.compute_time_s, 3))
@@ -421,7 +434,13 @@ class ExecutorActor(Actor):
                 raise
             self.log.info("approach_from_home", item=a.item, reason=str(exc))
             await self._go_home(side, clock)  # the approach from where the arm is passes the body
-            plan = await self._plan(side, "approach", target, clock)
+            try:
+                plan = await self._plan(side, "approach", target, clock)
+            except ActionFailed as again:
+                # the straight line is blocked (e.g. by the other arm holding its item up): go to
+                # the (collision-free) pre-grasp pose through joint space instead
+                self.log.info("pregrasp_by_joint_space", item=a.item, reason=str(again))
+                plan = await self._plan(side, "reach", target, clock)
         with clock.phase("execution"):
             ends = await self._send(plan, f"{stage}-{a.item}")
         while self._sim_time() < ends:
@@ -464,6 +483,9 @@ class ExecutorActor(Actor):
         back = float(self.params["pregrasp_m"])
         centre = await self._item(a.item, clock)
         grasp = side_grasp(centre, item, side, self._viewer_xy())
+        # stand off along the approach: a hand 1.5 cm too deep, low or aside pushed the bottle over
+        # (sim trials), one 1.5 cm short of the centre held it; tool +z points back along the approach
+        grasp = translated(grasp, grasp[:3, 2] * float(self.params["grasp_standoff_m"]))
         offset = grasp[:3, 3] - centre  # the grasp point relative to the item's centre
 
         def pregrasp(c: np.ndarray) -> np.ndarray:
@@ -494,7 +516,7 @@ class ExecutorActor(Actor):
             a, side, lambda c: translated(grasp, c + offset - grasp[:3, 3] + shift),
             "grasp", clock, FeedbackParams(feedback.threshold_m, replans, feedback.period_s), centre, replans)
         at = translated(grasp, centre + offset - grasp[:3, 3])
-        for k in range(int(self.params["corrections"])):  # servo the open hand onto the grasp point
+        for k in range(int(self.params["grasp_corrections"])):  # servo the open hand onto the grasp point
             error = self._tool(side)[:3, 3] - at[:3, 3]
             self.log.info("grasp_correction", item=a.item, step=k, error_m=np.round(error, 3).tolist())
             if float(np.linalg.norm(error)) < float(self.params["grasp_correct_below_m"]):
@@ -556,7 +578,8 @@ class ExecutorActor(Actor):
         # the cup is where the hand has it now, not where it was sent: place the bottle beside it
         cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
         plan = None
-        for k, height in enumerate(self.params["pour_clearances_m"]):  # lowest first; higher clears the cup hand
+        # high enough that the tilted bottle hand passes above the cup hand (at 5 cm the tilt path hit it)
+        for k, height in enumerate(self.params["pour_clearances_m"]):
             placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, cup,
                                 float(height), tilt, lift)
             try:

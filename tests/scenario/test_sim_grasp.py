@@ -99,3 +99,30 @@ def test_gripper_closes_on_the_object_and_it_rises_with_the_hand(
     world.disturb("drop", side=side)
     world.run(1.0)
     assert world.truth().objects[obj].position[2] < later[2] - 0.05
+
+
+STANDOFF_M = 0.012
+"""The executor's grasp_standoff_m: the grasp point is set this far short of the item's centre,
+back along the approach (world -x here)."""
+
+
+@pytest.mark.parametrize("error", [(0.015, 0.0, 0.0), (0.0, 0.015, 0.0), (0.0, -0.015, 0.0), (0.0, 0.0, -0.015)],
+                         ids=["deep", "left", "right", "low"])
+def test_a_grasp_short_of_the_centre_holds_the_bottle_despite_a_hand_15_mm_off(error: tuple[float, ...]) -> None:
+    """Without the stand-off a hand 15 mm too deep, aside or low pushed the bottle over."""
+    world = SimWorld("table", seed=0, robot_start=(0.1, 0.0, 0.0))
+    arm = talos.ARM_JOINTS["left"]
+    world.run(0.5)
+    p0 = np.array(world.truth().objects["plastic_bottle"].position)
+    aim = p0 + [-STANDOFF_M, 0.0, 0.03] + np.array(error)
+    q_now = world.reference()[[world.index.joint_index(j) for j in arm]]
+    pre = arm_ik(world, "left", aim + [-0.22, 0.0, 0.0], SIDE_GRASP, q_now)
+    at = arm_ik(world, "left", aim, SIDE_GRASP, pre)
+    up = arm_ik(world, "left", aim + [0.0, 0.0, 0.15], SIDE_GRASP, at)
+    end = world.command_trajectory(arm, [2.0, 3.5], [pre, at])
+    world.run(end - world.time + 0.3)
+    world.run(world.gripper("left", close=True) - world.time + 0.4)
+    end = world.command_trajectory(arm, [1.5], [up])
+    world.run(end - world.time + 5.0)
+    lifted = np.array(world.truth().objects["plastic_bottle"].position)
+    assert lifted[2] - p0[2] > 0.12, f"the bottle rose only {lifted[2] - p0[2]:.3f} m"
