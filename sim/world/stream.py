@@ -12,10 +12,13 @@ from sim.errors import BadCommand
 @dataclass
 class RealTimePacer:
     """How far the simulation should be at a wall-clock instant: sim time advances `speed` times
-    as fast as the wall clock (speed <= 0: as fast as possible, bounded by `max_chunk_s`)."""
+    as fast as the wall clock (speed <= 0: as fast as possible, bounded by `max_chunk_s`).
+
+    max_chunk_s [s] of robot time is stepped per call at most: a command (a stop) waits for the
+    chunk in progress, so it bounds the command latency (50 ms chunks held stops up to 118 ms)."""
 
     speed: float = 1.0
-    max_chunk_s: float = 0.05
+    max_chunk_s: float = 0.02
     _sim0: float = 0.0
     _wall0: float | None = None
 

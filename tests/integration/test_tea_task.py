@@ -64,6 +64,11 @@ completes = pytest.mark.skipif(
            "under the walking controller's balancing and held items slip in the pour; run with HYOKA_TEA_E2E=1",
 )
 """The tests that need the whole task to complete; the bad-goal test runs always."""
+opt_in = pytest.mark.skipif(
+    not os.environ.get("HYOKA_TEA_E2E"),
+    reason="needs the cup's grasp and pick before the bottle's reach, which fail in some runs (docs/executor.md, "
+           "'State'); run with HYOKA_TEA_E2E=1",
+)
 
 
 def tea_system() -> dict[str, dict]:
@@ -216,6 +221,75 @@ async def test_bottle_slid_during_reach_is_followed_without_replanning(router: B
     assert equivalent_to_fig_6_22(executed), executed
     grasp = next(r for r in reports if r.name == "reach_grasp" and r.state == "succeeded")
     assert "after 0 re-plans" not in grasp.detail, f"the executor did not follow the slid bottle: {grasp.detail}"
+
+
+@opt_in
+async def test_bottle_lifted_during_reach_stops_the_arm_then_the_controller_waits_and_replans_once_it_is_back(
+        router: Bus, actors: ActorProcesses) -> None:
+    """Thesis Fig. 6.25, up to the replanning: a person lifts the bottle 15 cm at once while the
+    left arm reaches for it; the on-condition (on plastic_bottle table) is violated, the executor
+    stops the arm, no plan exists while the bottle is in the air (waiting, nothing dispatched), and
+    once it is put back the controller plans again and reaches for it again. (A cup lifted 15 cm at
+    once is lost by the tracker, which the grounding takes as unknown, not as lifted.)"""
+    subs = {k: router.subscribe(key, capacity=1024) for k, key in
+            (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
+    symbols = router.subscribe("symbol/state", latest_only=True)
+    await start_tea(router, actors)
+    await wait_tracked(symbols)
+    history: list[TaskStatus] = []
+    commands: list[tuple[float, str]] = []
+
+    async def collect_commands() -> None:
+        while True:
+            cmd = (await subs["command"].get()).decode(ActionCommand)
+            commands.append((time.monotonic(), " ".join((cmd.name, *cmd.args))))
+
+    async def collect_statuses() -> None:
+        while True:
+            history.append((await subs["status"].get()).decode(TaskStatus))
+
+    async def until(predicate, timeout: float) -> None:  # type: ignore[no-untyped-def]
+        async with asyncio.timeout(timeout):
+            while not predicate():
+                await asyncio.sleep(0.02)
+
+    collectors = [asyncio.ensure_future(collect_commands()), asyncio.ensure_future(collect_statuses())]
+    router.put("task/goal", Goal(stamp=wall_stamp(), goal_id="tea", pddl="(poured cup)"))
+    try:
+        reach, item = "reach_grasp larm plastic_bottle table", "plastic_bottle"
+        await until(lambda: any(c == reach for _t, c in commands), 150)
+        await asyncio.sleep(0.8)  # the arm is on its way
+        ack = await router.request("rpc/sim/disturb", Disturbance(
+            stamp=wall_stamp(), kind="lift", args={"object": item, "height": 0.15, "duration": 8.0}),
+            timeout=10)
+        lifted_at = time.monotonic()
+        n = len(history)
+        await until(lambda: any(s.state == "stopping" for s in history[n:]), 10)
+        stopping = next(s for s in history[n:] if s.state == "stopping")
+        assert f"on-condition (on {item} table)" in stopping.replan_cause, stopping.replan_cause
+        await until(lambda: any(s.state == "waiting" for s in history[n:]), 20)
+        waiting = next(s for s in history[n:] if s.state == "waiting")
+        assert "no plan" in waiting.detail, waiting.detail
+        back_at = lifted_at + ack.until_s - ack.time_s
+        await until(lambda: sum(c == reach for _t, c in commands) >= 2, 40)
+    except TimeoutError:
+        pytest.fail(f"task statuses {[(s.state, s.detail) for s in history][-8:]}; commands {commands[-6:]}")
+    finally:
+        for c in collectors:
+            c.cancel()
+    dispatched_while_waiting = [c for t, c in commands if lifted_at < t < back_at - 1.0]
+    stopped = [r for r in _drain(subs["action"]) if r.state == "stopped"]
+    print(json.dumps({"stopped": [r.detail for r in stopped], "commands": [c for _t, c in commands]}, indent=1))
+    assert stopped and "arms held" in stopped[0].detail, "the executor did not report the arm stopped"
+    assert dispatched_while_waiting == [], f"dispatched while the bottle was in the air: {dispatched_while_waiting}"
+
+
+def _drain(sub: Subscription) -> list[ActionStatus]:
+    """The action statuses received so far."""
+    out = []
+    while (received := sub.inbox.get_nowait()) is not None:
+        out.append(received.decode(ActionStatus))
+    return out
 
 
 @completes
