@@ -108,7 +108,7 @@ class ExecutorActor(Actor):
         "grasp_corrections": 1,
         "grasp_correct_below_m": 0.015,
         "compensation": 0.0,
-        "pour_spot": [0.48, -0.12, 0.88],
+        "pour_spot": None,
         "pour_clearances_m": [0.2, 0.28, 0.12],
         "pour_tilt_rad": 1.2,
         "pour_lift_m": 0.05,
@@ -567,14 +567,15 @@ class ExecutorActor(Actor):
     async def _pour(self, a: Pour, clock: PmeClock) -> str:
         pour_side, hold_side = ARM_SIDES[a.pour_arm], ARM_SIDES[a.hold_arm]
         source, target = ITEMS[a.from_item], ITEMS[a.to_item]
-        spot = np.asarray(self.params["pour_spot"], dtype=float)
         clearance = float(self.params["pour_clearances_m"][0])
         tilt, lift = float(self.params["pour_tilt_rad"]), float(self.params["pour_lift_m"])
         cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
-        placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot, clearance,
-                            tilt, lift)
-        plan = await self._plan(hold_side, "reach", placed.hold_tool, clock)
-        await self._move(plan, f"pour-hold-{a.to_item}", clock)
+        if self.params["pour_spot"] is not None:  # else the cup stays where the pick left it
+            spot = np.asarray(self.params["pour_spot"], dtype=float)
+            placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot,
+                                clearance, tilt, lift)
+            plan = await self._plan(hold_side, "reach", placed.hold_tool, clock)
+            await self._move(plan, f"pour-hold-{a.to_item}", clock)
         # the cup is where the hand has it now, not where it was sent: place the bottle beside it
         cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
         plan = None
