@@ -35,6 +35,7 @@ from domain.messages import (
     ActionCommand,
     ActionStatus,
     Disturbance,
+    DisturbanceAck,
     Goal,
     JointState,
     SimTruth,
@@ -69,6 +70,35 @@ opt_in = pytest.mark.skipif(
     reason="needs the cup's grasp and pick before the bottle's reach, which fail in some runs (docs/executor.md, "
            "'State'); run with HYOKA_TEA_E2E=1",
 )
+
+
+async def disturb(router: Bus, kind: str, **args: object) -> DisturbanceAck:
+    """A disturbance through the sim's bus service, as a person causes it."""
+    return await router.request("rpc/sim/disturb", Disturbance(stamp=wall_stamp(), kind=kind, args=dict(args)),
+                                timeout=10, expected=DisturbanceAck)
+
+
+async def person_lifts(router: Bus, item: str, height_m: float, step_m: float = 0.01, period_s: float = 0.1) -> None:
+    """A person's hand lifting `item` by `height_m` at step_m / period_s (0.1 m/s): one sim `lift`
+    per step, each holding the item where the previous one left it (an instant 15 cm jump is far
+    outside the tracker's motion model, as tests/scenario/test_tracking_sim_lift.py notes)."""
+    for _ in range(round(height_m / step_m)):
+        await disturb(router, "lift", object=item, height=step_m, duration=600.0)
+        await asyncio.sleep(period_s)
+
+
+async def person_puts_back(router: Bus, item: str, height_m: float, period_s: float = 0.06) -> None:
+    """Lower `item` from `height_m` above where it stood: let it fall for one sim chunk (a `slide`
+    by (0, 0) releases the hold and zeroes its velocity), catch it (a tiny `lift`), and repeat; the
+    fallen distance is 1/2 g dt^2 from the sim times of the release and the catch. Released for
+    good 1 cm above the table."""
+    left = height_m
+    while left > 0.01:
+        released = await disturb(router, "slide", object=item, dx=0.0, dy=0.0)
+        caught = await disturb(router, "lift", object=item, height=1e-6, duration=600.0)
+        left -= 0.5 * 9.81 * (caught.time_s - released.time_s) ** 2
+        await asyncio.sleep(period_s)
+    await disturb(router, "slide", object=item, dx=0.0, dy=0.0)
 
 
 def tea_system() -> dict[str, dict]:
@@ -226,11 +256,10 @@ async def test_bottle_slid_during_reach_is_followed_without_replanning(router: B
 @opt_in
 async def test_bottle_lifted_during_reach_stops_the_arm_then_the_controller_waits_and_replans_once_it_is_back(
         router: Bus, actors: ActorProcesses) -> None:
-    """Thesis Fig. 6.25, up to the replanning: a person lifts the bottle 15 cm at once while the
-    left arm reaches for it; the on-condition (on plastic_bottle table) is violated, the executor
-    stops the arm, no plan exists while the bottle is in the air (waiting, nothing dispatched), and
-    once it is put back the controller plans again and reaches for it again. (A cup lifted 15 cm at
-    once is lost by the tracker, which the grounding takes as unknown, not as lifted.)"""
+    """Thesis Fig. 6.25, up to the replanning: a person lifts the bottle 12 cm (at 0.1 m/s) while
+    the left arm reaches for it; the on-condition (on plastic_bottle table) is violated, the
+    executor stops the arm, no plan exists while the bottle is in the air (waiting, nothing
+    dispatched), and once it is put back the controller plans again and reaches for it again."""
     subs = {k: router.subscribe(key, capacity=1024) for k, key in
             (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
     symbols = router.subscribe("symbol/state", latest_only=True)
@@ -259,25 +288,26 @@ async def test_bottle_lifted_during_reach_stops_the_arm_then_the_controller_wait
         reach, item = "reach_grasp larm plastic_bottle table", "plastic_bottle"
         await until(lambda: any(c == reach for _t, c in commands), 150)
         await asyncio.sleep(0.8)  # the arm is on its way
-        ack = await router.request("rpc/sim/disturb", Disturbance(
-            stamp=wall_stamp(), kind="lift", args={"object": item, "height": 0.15, "duration": 8.0}),
-            timeout=10)
-        lifted_at = time.monotonic()
         n = len(history)
+        await person_lifts(router, item, 0.12)
         await until(lambda: any(s.state == "stopping" for s in history[n:]), 10)
         stopping = next(s for s in history[n:] if s.state == "stopping")
         assert f"on-condition (on {item} table)" in stopping.replan_cause, stopping.replan_cause
         await until(lambda: any(s.state == "waiting" for s in history[n:]), 20)
+        waiting_at = time.monotonic()
         waiting = next(s for s in history[n:] if s.state == "waiting")
         assert "no plan" in waiting.detail, waiting.detail
-        back_at = lifted_at + ack.until_s - ack.time_s
+        await asyncio.sleep(3.0)  # held up at 12 cm: nothing may be dispatched (on the way up, while the
+        # bottle was still within the grounding's 5 cm of the table, a replan could dispatch again)
+        back_at = time.monotonic()
+        await person_puts_back(router, item, 0.12)
         await until(lambda: sum(c == reach for _t, c in commands) >= 2, 40)
     except TimeoutError:
         pytest.fail(f"task statuses {[(s.state, s.detail) for s in history][-8:]}; commands {commands[-6:]}")
     finally:
         for c in collectors:
             c.cancel()
-    dispatched_while_waiting = [c for t, c in commands if lifted_at < t < back_at - 1.0]
+    dispatched_while_waiting = [c for t, c in commands if waiting_at < t < back_at]
     stopped = [r for r in _drain(subs["action"]) if r.state == "stopped"]
     print(json.dumps({"stopped": [r.detail for r in stopped], "commands": [c for _t, c in commands]}, indent=1))
     assert stopped and "arms held" in stopped[0].detail, "the executor did not report the arm stopped"
