@@ -109,6 +109,7 @@ class ExecutorActor(Actor):
         "grasp_correct_below_m": 0.015,
         "compensation": 0.0,
         "pour_spot": None,
+        "pour_cup_z_m": None,
         "pour_clearances_m": [0.2, 0.28, 0.12],
         "pour_tilt_rad": 1.2,
         "pour_lift_m": 0.05,
@@ -570,8 +571,12 @@ class ExecutorActor(Actor):
         clearance = float(self.params["pour_clearances_m"][0])
         tilt, lift = float(self.params["pour_tilt_rad"]), float(self.params["pour_lift_m"])
         cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
-        if self.params["pour_spot"] is not None:  # else the cup stays where the pick left it
+        spot = None
+        if self.params["pour_spot"] is not None:
             spot = np.asarray(self.params["pour_spot"], dtype=float)
+        elif self.params["pour_cup_z_m"] is not None:  # straight down to a height below the bottle hand
+            spot = np.array([cup[0], cup[1], float(self.params["pour_cup_z_m"])])
+        if spot is not None:  # else the cup stays where the pick left it
             placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot,
                                 clearance, tilt, lift)
             plan = await self._plan(hold_side, "reach", placed.hold_tool, clock)
