@@ -46,7 +46,9 @@ from domain.execution import (
     ReachPut,
     Release,
     SymbolicAction,
+    hold_in_tool,
     lifted,
+    nominal_hold,
     parse_action,
     pour_poses,
     side_grasp,
@@ -334,9 +336,7 @@ class ExecutorActor(Actor):
         arm = next((a for a, s in ARM_SIDES.items() if s == side), None)
         if arm is None or not self.symbols.get(f"(grasp {arm} {item})", False):
             return None
-        nominal = side_grasp(np.array([0.5, 0.0, 0.8]), ITEMS[item], side, np.zeros(2))
-        self.hold_offsets[item] = nominal[:3, :3].T @ (np.array([0.5, 0.0, 0.8]) - nominal[:3, 3])
-        self.hold_rotations[item] = nominal[:3, :3].T
+        self.hold_offsets[item], self.hold_rotations[item] = nominal_hold(ITEMS[item], side)
         self.holding[item] = side
         self.log.info("hold_recovered", item=item, side=side)
         return self.hold_offsets[item]
@@ -359,13 +359,15 @@ class ExecutorActor(Actor):
             self.log.warning("retrack_failed", item=item, error=str(exc))
 
     def _remember_hold(self, item: str, side: str, centre: np.ndarray) -> None:
-        tool = self._tool(side)
-        self.hold_offsets[item] = tool[:3, :3].T @ (centre - tool[:3, 3])  # in the tool frame
-        self.hold_rotations[item] = tool[:3, :3].T  # item upright (world axes) seen from the tool
+        self.hold_offsets[item], self.hold_rotations[item] = hold_in_tool(self._tool(side), centre)
 
     # -- motions -----------------------------------------------------------------------------------
+    def _other_hand_holds(self, side: str) -> bool:
+        """Whether the hand other than `side` holds an item (the torso carries it)."""
+        return any(s != side for s in self.holding.values())
+
     async def _plan(self, side: str, kind: str, target: np.ndarray, clock: PmeClock, **extra: Any) -> ArmMotionPlan:
-        if any(s != side for s in self.holding.values()) and "torso_weight" not in extra:
+        if self._other_hand_holds(side) and "torso_weight" not in extra:
             # the other hand holds an item: keep the torso (which carries it) nearly still if the
             # arm can do without it; else let the torso help (the held item is carried along)
             try:
@@ -469,7 +471,7 @@ class ExecutorActor(Actor):
         to the start posture, the other arm staying put."""
         if self.home is None:
             raise ActionFailed("no start posture known")
-        torso = not any(s != side for s in self.holding.values())
+        torso = not self._other_hand_holds(side)
         names = tuple(n for n in self.home if (torso and n in talos.TORSO_JOINTS) or n in talos.ARM_JOINTS[side])
         with clock.phase("execution"):
             ack = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(

@@ -73,6 +73,19 @@ def side_grasp(item_center: np.ndarray, item: ItemGeometry, side: str, viewer_xy
     return _frame(centre + UP * item.grasp_dz_m, approach, closing)
 
 
+def hold_in_tool(tool: np.ndarray, item_center: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A grasp seen from the hand: the item's centre [m] in the tool frame, and the rotation taking
+    world (upright item) axes into the tool frame."""
+    rotation = np.asarray(tool, dtype=float)[:3, :3].T
+    return rotation @ (_check_point(item_center, "item_center") - np.asarray(tool, dtype=float)[:3, 3]), rotation
+
+
+def nominal_hold(item: ItemGeometry, side: str) -> tuple[np.ndarray, np.ndarray]:
+    """`hold_in_tool` of the side grasp of an upright item (the same wherever the item stood)."""
+    centre = np.array([0.5, 0.0, 0.8])
+    return hold_in_tool(side_grasp(centre, item, side, np.zeros(2)), centre)
+
+
 def lifted(tool: np.ndarray, height_m: float) -> np.ndarray:
     """The tool pose moved straight up by `height_m` [m] (negative: down)."""
     if not math.isfinite(height_m):

@@ -15,7 +15,7 @@ import numpy as np
 
 from domain.grounding.debounce import Debouncer
 from domain.grounding.holding import Hold, grasp_begins, gripper_holds_something, nearest_item
-from domain.grounding.rules import RuleParams, on_support, poured_after
+from domain.grounding.rules import RuleParams, on_support, poured_after, sunk_into
 from domain.grounding.world import GroundingWorld
 from domain.task.atoms import Atom
 
@@ -131,13 +131,9 @@ class SymbolGrounder:
                    for arm, h in obs.hands.items() for p in places)
 
     def _inside_a_support(self, name: str, position: np.ndarray) -> bool:
-        """A track whose item would be sunk into a support (its bottom below the top by more than
-        z_tolerance_m, inside the outline) is physically impossible: the track slid onto what hides
-        the item (an arm in the line of sight), so it is not evidence."""
-        item, p = self.world.items[name], self.params
-        bottom = float(position[2]) - item.bottom_offset_m
-        return any(all(abs(c - o) <= h for c, o, h in zip(position[:2], s.center, s.half_extents, strict=True))
-                   and bottom < s.top_z - p.z_tolerance_m for s in self.world.supports.values())
+        """A track whose item would be sunk into a support is physically impossible: the track slid
+        onto what hides the item (an arm in the line of sight), so it is not evidence."""
+        return any(sunk_into(position, self.world.items[name], s, self.params) for s in self.world.supports.values())
 
     def _evaluate(self, obs: Observation) -> dict[Atom, bool]:
         p = self.params

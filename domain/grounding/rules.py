@@ -30,15 +30,23 @@ class RuleParams:
     occluded_within_m: float = 0.0
 
 
+def within_outline(item_position: np.ndarray, support: SupportSurface, margin_m: float = 0.0) -> bool:
+    """The item's centre lies over the support's top, `margin_m` [m] inside its outline."""
+    return all(abs(float(c) - o) <= h - margin_m
+               for c, o, h in zip(item_position[:2], support.center, support.half_extents, strict=True))
+
+
 def on_support(item_position: np.ndarray, item: ItemShape, support: SupportSurface, p: RuleParams) -> bool:
     """(on item support): the item's bottom rests on the support's top, inside its outline."""
-    x, y, z = (float(v) for v in item_position)
-    bottom = z - item.bottom_offset_m
-    inside = all(
-        abs(c - o) <= h - p.margin_m
-        for c, o, h in zip((x, y), support.center, support.half_extents, strict=True)
-    )
-    return inside and abs(bottom - support.top_z) <= p.z_tolerance_m
+    bottom = float(item_position[2]) - item.bottom_offset_m
+    return within_outline(item_position, support, p.margin_m) and abs(bottom - support.top_z) <= p.z_tolerance_m
+
+
+def sunk_into(item_position: np.ndarray, item: ItemShape, support: SupportSurface, p: RuleParams) -> bool:
+    """The item would be inside the support: over its top with its bottom more than z_tolerance_m
+    [m] below it (physically impossible, so a track there is not evidence)."""
+    bottom = float(item_position[2]) - item.bottom_offset_m
+    return within_outline(item_position, support) and bottom < support.top_z - p.z_tolerance_m
 
 
 def poured_after(previous: bool, load_at_grasp_n: float, load_now_n: float, p: RuleParams) -> bool:

@@ -36,7 +36,7 @@ def frame_positions(robot: RobotModel, q: np.ndarray, frames: dict[str, str]) ->
 
 def hand_positions(robot: RobotModel, q: np.ndarray) -> dict[str, np.ndarray]:
     """Positions [m] of both hands (gripper base frames), keyed "left" and "right"."""
-    return frame_positions(robot, q, talos.HAND_FRAMES)
+    return {side: position for side, (position, _rotation) in hand_poses(robot, q).items()}
 
 
 def hand_poses(robot: RobotModel, q: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -44,5 +44,5 @@ def hand_poses(robot: RobotModel, q: np.ndarray) -> dict[str, tuple[np.ndarray, 
     "left" and "right"."""
     data = robot.model.createData()
     pin.framesForwardKinematics(robot.model, data, q)
-    return {side: (data.oMf[robot.frame_id(frame)].translation.copy(), data.oMf[robot.frame_id(frame)].rotation.copy())
-            for side, frame in talos.HAND_FRAMES.items()}
+    poses = {side: data.oMf[robot.frame_id(frame)] for side, frame in talos.HAND_FRAMES.items()}
+    return {side: (pose.translation.copy(), pose.rotation.copy()) for side, pose in poses.items()}

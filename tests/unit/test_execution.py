@@ -162,3 +162,17 @@ def test_compensation_aims_off_by_the_opposite_of_the_error(err: tuple[float, fl
     assert np.allclose(out[:3, :3], target[:3, :3])
     # a hand that repeats the same error lands on the target
     assert np.allclose(out[:3, 3] + np.asarray(err), target[:3, 3])
+
+
+@given(x=st.floats(0.3, 0.7), y=st.floats(-0.4, 0.4), z=st.floats(0.7, 1.1), side=st.sampled_from(["left", "right"]))
+def test_a_grasp_seen_from_the_hand_puts_the_item_back_where_it_was(x: float, y: float, z: float, side: str) -> None:
+    from domain.execution import hold_in_tool, nominal_hold
+
+    centre = np.array([x, y, z])
+    tool = side_grasp(centre, ITEMS["cup"], side, np.zeros(2))
+    offset, rotation = hold_in_tool(tool, centre)
+    assert np.allclose(tool[:3, 3] + tool[:3, :3] @ offset, centre)
+    assert np.allclose(rotation @ tool[:3, :3], np.eye(3))
+    # the nominal side grasp holds the item the same way wherever it stood
+    nominal_offset, _ = nominal_hold(ITEMS["cup"], side)
+    assert np.allclose(nominal_offset, offset, atol=1e-9)
