@@ -5,8 +5,10 @@ exec/status with its perception/planning/execution times (thesis 6.6, Fig. 6.22)
 Actions of the tea domain: reach_grasp (side grasp computed from the tracked item pose, IK
 approach, arm trajectory, gripper closed, then a small settling lift so the wrist carries the
 load), pick (lift), reach_put (down onto the support) and release (open, withdraw), pour (the
-hold hand brings the cup to the pouring spot, the pour hand brings the bottle upright above it,
-then the IK's pour path tilts it about its top, holds, and tilts it back). While the arm moves
+pour hand brings the bottle upright in front of the body, the hold hand brings the cup under the
+spot where the tilted bottle's top will be, then the IK's pour path tilts the bottle about the
+pour hand's approach axis, holds, and tilts it back; `domain.execution.pouring`). Every IK request
+carries the items the hands hold, as collision bodies. While the arm moves
 toward a tracked item the motion is re-planned from the latest tracked pose when the item moved
 more than `replan_threshold_m` (local feedback, thesis 6.6.1; `domain.execution.feedback`).
 
@@ -50,11 +52,11 @@ from domain.execution import (
     lifted,
     nominal_hold,
     parse_action,
-    pour_poses,
     side_grasp,
     target_moved,
     translated,
 )
+from domain.execution.pouring import bottle_placement, cup_spot, tilted_top, upright_hold_tool
 from domain.grounding.world import tea_world
 from domain.ik import frame_pose, load_ik_model
 from domain.messages import (
@@ -62,8 +64,10 @@ from domain.messages import (
     ActionStatus,
     ArmMotionPlan,
     ArmMotionRequest,
+    BoxShape,
     CommandAck,
     GripperCommand,
+    HeldItemShape,
     JointState,
     JointTrajectoryCommand,
     ObjectPose,
@@ -110,11 +114,14 @@ class ExecutorActor(Actor):
         "grasp_corrections": 1,
         "grasp_correct_below_m": 0.015,
         "compensation": 0.0,
-        "pour_spot": None,
-        "pour_cup_z_m": None,
-        "pour_clearances_m": [0.2, 0.28, 0.12],
+        "pour_spots": [[0.46, -0.05, 0.85], [0.5, -0.05, 0.85], [0.46, -0.1, 0.85], [0.5, 0.0, 0.85],
+                       [0.46, -0.05, 0.9]],
+        "pour_clearance_m": 0.16,
         "pour_tilt_rad": 1.2,
-        "pour_lift_m": 0.05,
+        "pour_pivot_up_m": 0.1,
+        "pour_accept_m": 0.02,
+        "pour_accept_rad": 0.05,
+        "shoulder_y_m": 0.2,
         "holding_torso_weight": 30.0,
         "pour_hold_s": 1.5,
         "speed": 0.5,
@@ -366,24 +373,57 @@ class ExecutorActor(Actor):
         """Whether the hand other than `side` holds an item (the torso carries it)."""
         return any(s != side for s in self.holding.values())
 
-    async def _plan(self, side: str, kind: str, target: np.ndarray, clock: PmeClock, **extra: Any) -> ArmMotionPlan:
-        if self._other_hand_holds(side) and "torso_weight" not in extra:
-            # the other hand holds an item: keep the torso (which carries it) nearly still if the
-            # arm can do without it; else let the torso help (the held item is carried along)
-            try:
-                return await self._plan_once(side, kind, target, clock,
-                                             torso_weight=float(self.params["holding_torso_weight"]), **extra)
-            except ActionFailed as exc:
-                self.log.info("torso_freed", side=side, kind=kind, reason=str(exc))
-        return await self._plan_once(side, kind, target, clock, **extra)
+    async def _plan(self, side: str, kind: str | tuple[str, ...], target: np.ndarray, clock: PmeClock,
+                    **extra: Any) -> ArmMotionPlan:
+        """Plan with the motion kinds in order. While the other hand holds an item: first with that
+        hand kept where it is (its arm makes up for the torso), then with the torso nearly still
+        (the item is carried along), then free; a torso turn planned for one arm alone swung a held
+        cup 25 cm and lowered it onto the table edge in sim trials."""
+        kinds = (kind,) if isinstance(kind, str) else tuple(kind)
+        ways: list[dict[str, Any]] = [{}]
+        if self._other_hand_holds(side) and not extra.keys() & {"torso_weight", "hold_other_hand", "move_torso"}:
+            ways = [{"hold_other_hand": True}, {"torso_weight": float(self.params["holding_torso_weight"])}, {}]
+        refused: ActionFailed | None = None
+        for way in ways:
+            for k in kinds:
+                try:
+                    return await self._plan_once(side, k, target, clock, **way, **extra)
+                except ActionFailed as exc:
+                    refused = exc
+                    self.log.info("plan_refused", side=side, kind=k, way=way, reason=str(exc))
+        assert refused is not None
+        raise refused
 
-    async def _plan_once(self, side: str, kind: str, target: np.ndarray, clock: PmeClock,
+    def _obstacles(self) -> tuple[BoxShape, ...]:
+        """The supports (the table top) as the IK's static obstacles."""
+        out = []
+        for name, support in self.world.supports.items():
+            centre, half = support.box()
+            out.append(BoxShape(name=name, pose=Pose(np.asarray(centre, dtype=float), np.array([0.0, 0.0, 0.0, 1.0])),
+                                half_extents=np.asarray(half, dtype=float)))
+        return tuple(out)
+
+    def _held_shapes(self) -> tuple[HeldItemShape, ...]:
+        """The items the hands hold, as the IK's collision bodies (their pose in the tool frame as
+        the grasp measured it)."""
+        shapes = []
+        for item, side in self.holding.items():
+            offset, rotation = self.hold_offsets.get(item), self.hold_rotations.get(item)
+            if offset is None or rotation is None or item not in ITEMS:
+                continue
+            shapes.append(HeldItemShape(arm=side, name=item, radius_m=ITEMS[item].radius_m,
+                                        half_height_m=ITEMS[item].half_height_m,
+                                        in_tool=Pose(np.asarray(offset, dtype=float),
+                                                     Rotation.from_matrix(rotation).as_quat())))
+        return tuple(shapes)
+
+    async def _plan_once(self, side: str, kind: str, target: np.ndarray, clock: PmeClock, obstacles: bool = True,
                          **extra: Any) -> ArmMotionPlan:
         with clock.phase("planning"):
             plan = await self.request(IK_PLAN, ArmMotionRequest(
                 stamp=wall_stamp(), arm=side, kind=kind, target=_pose_msg(target),
                 params={"speed": float(self.params["holding_speed" if side in self.holding.values() else "speed"]),
-                        **extra}),
+                        **extra}, held=self._held_shapes(), obstacles=self._obstacles() if obstacles else ()),
                 timeout=float(self.params["ik_timeout_s"]), expected=ArmMotionPlan)
         self.log.info("ik_plan", side=side, kind=kind, feasible=plan.feasible, residual_m=round(plan.residual_m, 4),
                       residual_rad=round(plan.residual_rad, 3), compute_s=round(plan.compute_time_s, 3))
@@ -430,20 +470,17 @@ class ExecutorActor(Actor):
         latest tracked pose when it moved beyond the threshold. Returns the target reached for,
         the item centre it was planned for, and the re-plans done."""
         target = target_of(centre)
+        # to the pre-grasp pose straight, else through joint space (the straight line is often
+        # blocked by the body or the other arm); the last approach straight in
+        kinds = ("approach", "reach") if stage == "pregrasp" else ("approach",)
         try:
-            plan = await self._plan(side, "approach", target, clock)
+            plan = await self._plan(side, kinds, target, clock)
         except ActionFailed as exc:
             if stage != "pregrasp":
                 raise
             self.log.info("approach_from_home", item=a.item, reason=str(exc))
-            await self._go_home(side, clock)  # the approach from where the arm is passes the body
-            try:
-                plan = await self._plan(side, "approach", target, clock)
-            except ActionFailed as again:
-                # the straight line is blocked (e.g. by the other arm holding its item up): go to
-                # the (collision-free) pre-grasp pose through joint space instead
-                self.log.info("pregrasp_by_joint_space", item=a.item, reason=str(again))
-                plan = await self._plan(side, "reach", target, clock)
+            await self._go_home(side, clock)  # from where the arm is every way passes the body
+            plan = await self._plan(side, kinds, target, clock)
         with clock.phase("execution"):
             ends = await self._send(plan, f"{stage}-{a.item}")
         while self._sim_time() < ends:
@@ -552,7 +589,8 @@ class ExecutorActor(Actor):
         support = self.world.supports[a.support]
         goal = self.picked_from.get(a.item, centre).copy()
         goal[2] = support.top_z + item.half_height_m + 0.005
-        plan = await self._plan(side, "reach", translated(self._tool(side), goal - centre), clock)
+        # the item goes down onto the table: the table is no obstacle of this motion
+        plan = await self._plan(side, "reach", translated(self._tool(side), goal - centre), clock, obstacles=False)
         await self._move(plan, f"put-{a.item}", clock)
         return f"put {a.item} on {a.support} at {np.round(goal, 3).tolist()}"
 
@@ -567,47 +605,72 @@ class ExecutorActor(Actor):
         await self._move(plan, f"withdraw-{side}", clock)
         return f"released {a.item}"
 
+    def _in_base(self, forward_m: float, left_m: float) -> np.ndarray:
+        """A point [m] (x, y) given in the robot's heading from its base (odometry)."""
+        if self.base is None:
+            raise ActionFailed("no odometry yet")
+        heading = Rotation.from_quat(self.base.pose.orientation).as_matrix()[:2, 0]
+        heading = heading / np.linalg.norm(heading)
+        left = np.array([-heading[1], heading[0]])
+        return np.asarray(self.base.pose.position[:2], dtype=float) + forward_m * heading + left_m * left
+
+    def _shoulder(self, side: str) -> np.ndarray:
+        """Where a hand's shoulder stands (x, y) [m]: a held item is turned to be held from there."""
+        y = float(self.params["shoulder_y_m"])
+        return self._in_base(0.0, y if side == "left" else -y)
+
+    def _hold_of(self, item: str, side: str) -> tuple[np.ndarray, np.ndarray]:
+        """The grasp of a held item: its centre and upright axes in the tool frame."""
+        self._held(item, side)  # recovers the grasp from the grounded state after a restart
+        if self.holding.get(item) != side or item not in self.hold_rotations:
+            raise ActionFailed(f"the {side} hand does not hold {item!r}")
+        return self.hold_offsets[item], self.hold_rotations[item]
+
     async def _pour(self, a: Pour, clock: PmeClock) -> str:
+        """The bottle hand to an upright placement for the first feasible spot of `pour_spots`, the
+        cup under where the tilted bottle's top will be, the tilt (each with the other hand kept still), a
+        hold, and back upright. Spots are the cup's centre (forward, left of the base [m], height
+        [m]) for the bottle in the left hand; mirrored for the right."""
         pour_side, hold_side = ARM_SIDES[a.pour_arm], ARM_SIDES[a.hold_arm]
         source, target = ITEMS[a.from_item], ITEMS[a.to_item]
-        clearance = float(self.params["pour_clearances_m"][0])
-        tilt, lift = float(self.params["pour_tilt_rad"]), float(self.params["pour_lift_m"])
-        cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
-        spot = None
-        if self.params["pour_spot"] is not None:
-            spot = np.asarray(self.params["pour_spot"], dtype=float)
-        elif self.params["pour_cup_z_m"] is not None:  # straight down to a height below the bottle hand
-            spot = np.array([cup[0], cup[1], float(self.params["pour_cup_z_m"])])
-        if spot is not None:  # else the cup stays where the pick left it
-            placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, spot,
-                                clearance, tilt, lift)
-            plan = await self._plan(hold_side, "reach", placed.hold_tool, clock)
-            await self._move(plan, f"pour-hold-{a.to_item}", clock)
-        # the cup is where the hand has it now, not where it was sent: place the bottle beside it
-        cup, bottle = self._held(a.to_item, hold_side), self._held(a.from_item, pour_side)
-        plan = None
-        # high enough that the tilted bottle hand passes above the cup hand (at 5 cm the tilt path hit it)
-        for k, height in enumerate(self.params["pour_clearances_m"]):
-            placed = pour_poses(self._tool(hold_side), cup, target, self._tool(pour_side), bottle, source, cup,
-                                float(height), tilt, lift)
+        bottle_grasp, cup_grasp = self._hold_of(a.from_item, pour_side), self._hold_of(a.to_item, hold_side)
+        tilt, clearance = float(self.params["pour_tilt_rad"]), float(self.params["pour_clearance_m"])
+        pivot_up, accept = float(self.params["pour_pivot_up_m"]), float(self.params["pour_accept_m"])
+        mirror = 1.0 if pour_side == "left" else -1.0
+        still = {"hold_other_hand": True}  # from the cup's placement on, each hand keeps the other where it is
+        refused: list[str] = []
+        for k, (forward, left, height) in enumerate(self.params["pour_spots"]):
+            spot = np.append(self._in_base(float(forward), mirror * float(left)), float(height))
+            side = self._in_base(0.0, mirror) - self._in_base(0.0, 0.0)  # the bottle on its hand's side
             try:
-                plan = await self._plan(pour_side, "reach", placed.pour_tool, clock)
-                break
-            except ActionFailed as exc:
-                if k == len(self.params["pour_clearances_m"]) - 1:
-                    raise
-                self.log.info("pour_placement_refused", clearance_m=height, reason=str(exc))
-        await self._move(plan, f"pour-beside-{a.to_item}", clock)
-        upright = self._tool(pour_side)
-        pivot = self._held(a.from_item, pour_side) - np.array([0.0, 0.0, source.half_height_m])  # its bottom
-        tilt_axis = [1.0, 0.0, 0.0] if pour_side == "left" else [-1.0, 0.0, 0.0]  # the top leans toward the other hand
-        plan = await self._plan(pour_side, "pour", translated(upright, pivot - upright[:3, 3]), clock,
-                                tilt_axis=tilt_axis, tilt_rad=tilt, lift_m=lift)
-        await self._move(plan, f"pour-tilt-{a.from_item}", clock)
-        await self._wait_until(self._sim_time() + float(self.params["pour_hold_s"]), clock)
-        plan = await self._plan(pour_side, "reach", upright, clock)
-        await self._move(plan, f"pour-back-{a.from_item}", clock)
-        return f"poured {a.from_item} into {a.to_item} over {np.round(cup, 3).tolist()}"
+                tool = bottle_placement(spot, self._shoulder(pour_side), *bottle_grasp, source, target, side, tilt,
+                                        clearance, pivot_up)
+                plan = await self._plan(pour_side, "reach", tool, clock)
+                await self._move(plan, f"pour-bottle-{a.from_item}-{k}", clock)
+                # the cup under the top of the bottle where the hand has it now
+                bottle = self._held(a.from_item, pour_side)
+                top, _, _ = tilted_top(self._tool(pour_side), bottle, source, spot - bottle, tilt, pivot_up)
+                cup_tool = upright_hold_tool(cup_spot(top, target, clearance), self._shoulder(hold_side), *cup_grasp)
+                plan = await self._plan_once(hold_side, "reach", cup_tool, clock, **still)
+                await self._move(plan, f"pour-cup-{a.to_item}-{k}", clock)
+                upright, bottle = self._tool(pour_side), self._held(a.from_item, pour_side)
+                _, pivot, axis = tilted_top(upright, bottle, source, self._held(a.to_item, hold_side) - bottle, tilt,
+                                            pivot_up)
+                plan = await self._plan_once(pour_side, "pour", translated(upright, pivot - upright[:3, 3]), clock,
+                                             tilt_axis=[float(v) for v in axis], tilt_rad=tilt, lift_m=0.0,
+                                             accept_position_m=accept,
+                                             accept_rotation_rad=float(self.params["pour_accept_rad"]), **still)
+            except (ActionFailed, DomainError) as exc:
+                refused.append(f"spot {k}: {exc}")
+                self.log.info("pour_spot_refused", spot=k, reason=str(exc))
+                continue
+            await self._move(plan, f"pour-tilt-{a.from_item}", clock)
+            await self._wait_until(self._sim_time() + float(self.params["pour_hold_s"]), clock)
+            back = await self._plan_once(pour_side, "reach", upright, clock, **still)
+            await self._move(back, f"pour-back-{a.from_item}", clock)
+            cup = self._held(a.to_item, hold_side)
+            return f"poured {a.from_item} into {a.to_item} over {np.round(cup, 3).tolist()} (spot {k})"
+        raise ActionFailed(f"no pour spot was feasible: {'; '.join(refused)}")
 
 
 if __name__ == "__main__":

@@ -6,6 +6,12 @@ Kinds: "reach" (the hand's tool frame to `target`), "approach" (straight in to `
 tool's approach axis from a pre-grasp 10 cm back), "pour" (lift the held object by `lift_m` and tilt it
 by `tilt_rad` about `tilt_axis` around the pivot point `target.position`). Parameters N_collision, N_traj and
 speed change at run time on param/ik; a request may override them for itself.
+
+The IK plans the motion the walking controller will make of it: that controller keeps the CoM
+(ground position and height) where it is and the pelvis upright, balancing with its legs, so the
+IK does too (`com_mode` "hold", `upright_base`); with the IK's free whole-body balance (CoM anywhere
+in the support polygon, pelvis free to roll and turn) hands landed 18-40 mm off in the sim, with
+these 4-7 mm. Items the hands hold (`ArmMotionRequest.held`) are collision bodies of the IK.
 """
 
 from __future__ import annotations
@@ -21,22 +27,40 @@ from actors.runner import main_for
 from bus import keys as K
 from bus.session import wall_stamp
 from domain.errors import DomainError
-from domain.ik import IkParams, ReachProblem, TrajectoryProblem, frame_pose, load_ik_model
-from domain.ik.task_paths import pouring_path, reach_path
-from domain.messages import ArmMotionPlan, ArmMotionRequest, ErrorReply, JointState, PoseStamped
+from domain.ik import (
+    BoxObstacle,
+    HeldItem,
+    IkInputError,
+    IkParams,
+    load_ik_model,
+)
+from domain.ik.requests import KINDS, motion_problem
+from domain.messages import (
+    ArmMotionPlan,
+    ArmMotionRequest,
+    BoxShape,
+    ErrorReply,
+    HeldItemShape,
+    JointState,
+    PoseStamped,
+)
 from domain.motion_quality.motion_plan import plan_motion
 from domain.perception.clouds import pose_matrix
 from domain.robot.kinematics import configuration
 from domain.robot.model import load_talos
 
 PLAN_SERVICE = K.RPC.format(service="ik/plan")
-KINDS = ("reach", "approach", "pour")
+OVERRIDES = ("n_collision", "n_traj", "n_max", "margin_m", "time_limit_s", "torso_weight", "move_torso",
+             "hold_other_hand", "com_mode",
+             "upright_base", "max_base_shift_m", "accept_position_m", "accept_rotation_rad")
+"""IkParams fields a request may set for itself (docs/ik.md)."""
 
 
 class IkActor(Actor):
     """Serves ArmMotionRequest → ArmMotionPlan from the latest joint state and odometry."""
 
-    DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {"n_collision": 30, "n_traj": 10, "speed": 0.5}
+    DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {"n_collision": 30, "n_traj": 10, "speed": 0.5, "com_mode": "hold",
+                                                "upright_base": True, "max_base_shift_m": 0.06}
 
     async def setup(self) -> None:
         self.robot = await self.run_blocking(load_talos)
@@ -65,10 +89,12 @@ class IkActor(Actor):
         self.base = base
 
     def _ik_params(self, overrides: dict[str, Any]) -> IkParams:
-        values = {"n_collision": self.params["n_collision"], "n_traj": self.params["n_traj"]}
-        values.update({k: v for k, v in overrides.items() if k in ("n_collision", "n_traj", "n_max", "margin_m",
-                                                                    "time_limit_s", "torso_weight")})
-        return IkParams(**values)
+        values = {k: self.params[k] for k in ("n_collision", "n_traj", "com_mode", "upright_base", "max_base_shift_m")}
+        values.update({k: v for k, v in overrides.items() if k in OVERRIDES})
+        try:
+            return IkParams(**values)
+        except TypeError as exc:
+            raise IkInputError(f"bad IK parameter: {exc}") from None
 
     async def _plan(self, request: ArmMotionRequest) -> ArmMotionPlan | ErrorReply:
         def bad(message: str) -> ErrorReply:
@@ -87,10 +113,15 @@ class IkActor(Actor):
         speed = float(request.params.get("speed", self.params["speed"]))
         if not 0.1 <= speed <= 1.0:
             return bad(f"speed must be a fraction of the maximum in [0.1, 1], got {speed}")
+        try:
+            held = tuple(_held_item(h) for h in request.held)
+            obstacles = tuple(_obstacle(b) for b in request.obstacles)
+        except DomainError as exc:
+            return bad(str(exc))
         q_init = configuration(self.robot, self.joints.names, self.joints.position, self.base.pose.position,
                                self.base.pose.orientation)
         target = pin.SE3(pose_matrix(request.target.position, request.target.orientation))
-        plan = await self.run_blocking(self._solve, request, q_init, target, params, speed)
+        plan = await self.run_blocking(self._solve, request, q_init, target, params, speed, held, obstacles)
         if isinstance(plan, str):
             return self._infeasible(plan)
         self.counters["plans_feasible" if plan.feasible else "plans_infeasible"] += 1
@@ -106,19 +137,13 @@ class IkActor(Actor):
             quality=plan.q_m, duration_s=plan.duration_s)
 
     def _solve(self, request: ArmMotionRequest, q_init: np.ndarray, target: pin.SE3, params: IkParams,
-               speed: float):  # type: ignore[no-untyped-def]
-        arm = request.arm
+               speed: float, held: tuple[HeldItem, ...] = (),
+               obstacles: tuple[BoxObstacle, ...] = ()):  # type: ignore[no-untyped-def]
         try:
-            if request.kind == "reach":
-                problem: ReachProblem | TrajectoryProblem = ReachProblem(arm, target, q_init)
-            elif request.kind == "approach":
-                problem = TrajectoryProblem(arm, reach_path(frame_pose(q_init, arm), target), q_init)
-            else:
-                tilt = np.asarray(request.params.get("tilt_axis", [1.0, 0.0, 0.0]), dtype=float)
-                path = pouring_path(frame_pose(q_init, arm), target.translation, tilt,
-                                    lift_m=float(request.params.get("lift_m", 0.05)),
-                                    tilt_rad=float(request.params.get("tilt_rad", 1.2)))
-                problem = TrajectoryProblem(arm, path, q_init)
+            problem = motion_problem(request.kind, request.arm, target, q_init, held, obstacles,
+                                     tilt_axis=request.params.get("tilt_axis"),
+                                     lift_m=float(request.params.get("lift_m", 0.05)),
+                                     tilt_rad=float(request.params.get("tilt_rad", 1.2)))
             return plan_motion(problem, params, speed)
         except DomainError as exc:
             return str(exc)
@@ -128,6 +153,18 @@ class IkActor(Actor):
         return ArmMotionPlan(stamp=wall_stamp(), feasible=False, reason=reason, names=(), times_s=np.zeros(0),
                              positions=np.zeros((0, 0)), residual_m=0.0, residual_rad=0.0, min_distance_m=0.0,
                              iterations=0, compute_time_s=0.0)
+
+
+def _held_item(shape: HeldItemShape) -> HeldItem:
+    """The IK's held item of a request's shape (raises IkInputError when it is malformed)."""
+    return HeldItem(shape.arm, float(shape.radius_m), float(shape.half_height_m),
+                    pin.SE3(pose_matrix(shape.in_tool.position, shape.in_tool.orientation)), shape.name)
+
+
+def _obstacle(shape: BoxShape) -> BoxObstacle:
+    """The IK's box obstacle of a request's shape (raises IkInputError when it is malformed)."""
+    return BoxObstacle(pin.SE3(pose_matrix(shape.pose.position, shape.pose.orientation)),
+                       tuple(float(v) for v in shape.half_extents), shape.name)  # type: ignore[arg-type]
 
 
 def _finite(value: object) -> float:

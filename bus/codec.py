@@ -23,6 +23,8 @@ from domain.messages import MESSAGE_TYPES
 
 TYPE_KEY = "_type"
 ARRAY_TAG = "ndarray"
+MAP_TAG = "map"
+"""A plain map whose own keys include TYPE_KEY travels wrapped under this tag (e.g. counters {"_type": 1})."""
 _DTYPES: dict[str, np.dtype] = {
     np.dtype(t).str: np.dtype(t)
     for t in ("u1", "i1", "u2", "i2", "u4", "i4", "u8", "i8", "<f2", "<f4", "<f8", "?")
@@ -57,7 +59,9 @@ def _encode_value(value: Any) -> Any:
     if isinstance(value, tuple | list):
         return [_encode_value(v) for v in value]
     if isinstance(value, dict):
-        return {k: _encode_value(v) for k, v in value.items()}
+        plain = {k: _encode_value(v) for k, v in value.items()}
+        # a plain map that has the type key itself is wrapped, so it is not read back as a message
+        return {TYPE_KEY: MAP_TAG, "map": plain} if TYPE_KEY in value else plain
     if isinstance(value, np.generic):
         return value.item()
     return value
@@ -107,6 +111,8 @@ def _decode_value(value: Any, where: str) -> Any:
         tag = value.get(TYPE_KEY)
         if tag == ARRAY_TAG:
             return _decode_array(value, where)
+        if tag == MAP_TAG and isinstance(value.get("map"), dict):
+            return {k: _decode_value(v, f"{where}.{k}") for k, v in value["map"].items()}
         if tag is not None:
             return _decode_message(value, where)
         return {k: _decode_value(v, f"{where}.{k}") for k, v in value.items()}

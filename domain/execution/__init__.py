@@ -16,15 +16,14 @@ from domain.execution.feedback import FeedbackParams, compensated, target_moved
 from domain.execution.geometry import (
     ITEMS,
     ItemGeometry,
-    PourPlacement,
     hold_in_tool,
     hold_offset,
     lifted,
     nominal_hold,
-    pour_poses,
     side_grasp,
     translated,
 )
+from domain.execution.pouring import bottle_placement, cup_spot, tilted_top, upright_hold_tool
 from domain.execution.timing import PmeClock
 
 __all__ = [
@@ -36,7 +35,6 @@ __all__ = [
     "Pick",
     "PmeClock",
     "Pour",
-    "PourPlacement",
     "ReachGrasp",
     "ReachPut",
     "Release",
@@ -48,8 +46,11 @@ __all__ = [
     "lifted",
     "nominal_hold",
     "parse_action",
-    "pour_poses",
     "side_grasp",
     "target_moved",
     "translated",
+    "bottle_placement",
+    "cup_spot",
+    "tilted_top",
+    "upright_hold_tool",
 ]

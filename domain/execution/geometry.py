@@ -1,4 +1,5 @@
-"""Hand targets from tracked object poses: side grasps, lifts and the two poses of pouring.
+"""Hand targets from tracked object poses: side grasps, lifts, and a held item's grasp in the
+tool frame (the pour's poses are `domain.execution.pouring`).
 
 Conventions are those of `domain.ik` (tool frame: the hand approaches along the tool's -z axis,
 fingers close along its y axis). Every function takes the latest tracked item positions [m] and
@@ -105,41 +106,3 @@ def translated(tool: np.ndarray, delta: np.ndarray) -> np.ndarray:
 def hold_offset(tool: np.ndarray, item_center: np.ndarray) -> np.ndarray:
     """The held item's centre minus the tool point [m] (world axes), for moving the item by moving the hand."""
     return _check_point(item_center, "item_center") - np.asarray(tool, dtype=float)[:3, 3]
-
-
-@dataclass(frozen=True)
-class PourPlacement:
-    """Where the hands go before the pour: the hold hand's tool pose carrying the cup to the
-    pouring spot, the pour hand's tool pose bringing the bottle upright beside the cup, and the
-    pivot [m] (the bottle's bottom there) about which the pour tilts it toward the cup."""
-
-    hold_tool: np.ndarray
-    pour_tool: np.ndarray
-    pivot: np.ndarray
-
-
-def pour_poses(hold_tool: np.ndarray, cup_center: np.ndarray, cup: ItemGeometry, pour_tool: np.ndarray,
-               bottle_center: np.ndarray, bottle: ItemGeometry, spot: np.ndarray,
-               clearance_m: float = 0.08, tilt_rad: float = 1.2, lift_m: float = 0.05) -> PourPlacement:
-    """The pouring placement from the latest hand poses and item centres. The cup's centre goes to
-    `spot` [m]. The bottle, upright, goes beside the cup (on the side it comes from) so that lifting
-    it by `lift_m` [m] and tilting it by `tilt_rad` [rad] about its bottom brings its top straight
-    above the cup's axis, `clearance_m` [m] above the rim. About the bottom, the top sweeps
-    2h sin(tilt) (19 cm for the bottle): the two hands, each behind its item, stay that far apart."""
-    spot = _check_point(spot, "spot")
-    cup_c, bottle_c = _check_point(cup_center, "cup_center"), _check_point(bottle_center, "bottle_center")
-    if not (math.isfinite(clearance_m) and clearance_m >= 0):
-        raise ExecutionError(f"clearance_m must be >= 0 m, got {clearance_m}")
-    if not (math.isfinite(tilt_rad) and 0 < tilt_rad < math.pi / 2):
-        raise ExecutionError(f"tilt_rad must be within (0, pi/2), got {tilt_rad}")
-    hold = translated(hold_tool, spot - cup_c)
-    side = np.append(bottle_c[:2] - cup_c[:2], 0.0)
-    if np.linalg.norm(side) < 1e-6:
-        raise ExecutionError("the bottle is straight above the cup: no side to pour from")
-    side /= np.linalg.norm(side)
-    length = 2.0 * bottle.half_height_m
-    rim = spot[2] + cup.half_height_m
-    pivot = spot + side * length * math.sin(tilt_rad)
-    pivot[2] = rim + clearance_m - lift_m - length * math.cos(tilt_rad)
-    pour = translated(pour_tool, pivot + UP * bottle.half_height_m - bottle_c)
-    return PourPlacement(hold, pour, pivot)

@@ -24,6 +24,11 @@ class SupportSurface:
         if min(self.half_extents) <= 0:
             raise InvalidValue(f"SupportSurface {self.name}: half extents must be > 0")
 
+    def box(self, thickness_m: float = 0.04) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """The top as a box `thickness_m` [m] thick: its centre and half extents [m] (an IK obstacle)."""
+        half = thickness_m / 2.0
+        return (self.center[0], self.center[1], self.top_z - half), (self.half_extents[0], self.half_extents[1], half)
+
 
 @dataclass(frozen=True)
 class ItemShape:

@@ -3,6 +3,7 @@
 from domain.ik.api import actuated_positions, frame_pose, solve_reach, solve_trajectory
 from domain.ik.environment import BoxObstacle
 from domain.ik.errors import IkError, IkInputError
+from domain.ik.held import HeldItem
 from domain.ik.ik_model import ARMS, TOOL_OFFSET_M, IkModel, load_ik_model, tool_frame
 from domain.ik.params import IkParams
 from domain.ik.paths import ArcPath, EndEffectorPath, LinePath, PathSequence, sample_path
@@ -16,6 +17,7 @@ __all__ = [
     "ArcPath",
     "BoxObstacle",
     "EndEffectorPath",
+    "HeldItem",
     "IkError",
     "IkInputError",
     "IkModel",

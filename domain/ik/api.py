@@ -19,6 +19,7 @@ import pinocchio as pin
 
 from domain.ik.environment import BoxObstacle, Environment, bounding_radii
 from domain.ik.errors import IkInputError
+from domain.ik.held import HeldItem, HeldItems
 from domain.ik.ik_model import ARMS, IkModel, load_ik_model, tool_frame
 from domain.ik.params import IkParams
 from domain.ik.paths import sample_path
@@ -99,6 +100,15 @@ class _Answer(Exception):
         self.message = message
 
 
+def _keep_other_hand(s: WholeBodySolver, arm: str, cons: Constraints, params: IkParams) -> Constraints:
+    """With params.hold_other_hand, the other hand's tool pose at the start (the kinematics of
+    the start configuration are current) becomes a kept frame."""
+    if not params.hold_other_hand:
+        return cons
+    fid = s.ik.frame_id(tool_frame("right" if arm == "left" else "left"))
+    return replace(cons, kept=((fid, s.data.oMf[fid].copy()),))
+
+
 def _constraints(s: WholeBodySolver, q: np.ndarray, params: IkParams) -> Constraints:
     s.update(q, with_distances=False)
     frames = tuple(s.ik.frame_id(talos.SOLE_FRAMES[side]) for side in ("left", "right"))
@@ -113,6 +123,8 @@ def _constraints(s: WholeBodySolver, q: np.ndarray, params: IkParams) -> Constra
         com_target_xy=com,
         polygon=polygon,
         q_reference=q.copy(),
+        base_rotation=s.data.oMi[1].rotation.copy(),
+        com_height_m=float(s.data.com[0][2]),
     )
 
 
@@ -192,6 +204,8 @@ def _result(
         compute_time_s=elapsed,
         min_obstacle_distance_m=ev.obstacle_distance_m,
         closest_obstacle=ev.closest_obstacle,
+        min_held_distance_m=ev.held_distance_m,
+        closest_held=ev.closest_held,
     )
 
 
@@ -213,12 +227,22 @@ def _classify(outcome: SolveOutcome, params: IkParams) -> tuple[Infeasibility | 
     if ev.obstacle_distance_m < params.margin_m:
         a, b = ev.closest_obstacle
         return Infeasibility.OBSTACLE_COLLISION, f"{a} is {ev.obstacle_distance_m * 1e3:.1f} mm from obstacle {b} (margin {params.margin_m * 1e3:.0f} mm); {residual}"
+    if ev.held_distance_m < params.margin_m:
+        a, b = ev.closest_held
+        kind = Infeasibility.OBSTACLE_COLLISION if b.startswith("obstacle ") else Infeasibility.SELF_COLLISION
+        return kind, f"{a} is {ev.held_distance_m * 1e3:.1f} mm from {b} (margin {params.margin_m * 1e3:.0f} mm); {residual}"
+    if ev.kept_error_m > params.accept_position_m:
+        return Infeasibility.UNREACHABLE, f"the other hand cannot stay where it is (off by {ev.kept_error_m * 1e3:.1f} mm); {residual}"
     if ev.feet_error_m > params.feet_tolerance_m or ev.com_margin_m < params.com_margin_m - 1e-3:
         return Infeasibility.BALANCE, f"feet or CoM constraint not met (feet {ev.feet_error_m * 1e3:.1f} mm, CoM margin {ev.com_margin_m * 1e3:.1f} mm); {residual}"
     if outcome.blocked_by_collision:
-        return Infeasibility.TARGET_IN_COLLISION, f"self-collision avoidance blocks the target; {residual}"
+        also = f" (and {ev.closest_held[0]} is against {ev.closest_held[1]})" if outcome.held_blocked else ""
+        return Infeasibility.TARGET_IN_COLLISION, f"self-collision avoidance blocks the target{also}; {residual}"
     if outcome.obstacle_blocked:
         return Infeasibility.TARGET_IN_COLLISION, f"obstacle {ev.closest_obstacle[1]} blocks the target; {residual}"
+    if outcome.held_blocked:
+        a, b = ev.closest_held
+        return Infeasibility.TARGET_IN_COLLISION, f"{a} against {b} blocks the target; {residual}"
     if outcome.balance_bound:
         return Infeasibility.BALANCE, f"reaching further would move the CoM out of the support polygon; {residual}"
     if outcome.base_bound:
@@ -238,6 +262,7 @@ def _solve_one(
     deadline: float,
     started: float,
     env: Environment | None = None,
+    held: HeldItems | None = None,
 ) -> IkResult:
     hit = _target_in_body(s, arm, target) if s.ik.model.frames[hand].name == tool_frame(arm) else None
     if hit is None and env:
@@ -254,19 +279,19 @@ def _solve_one(
             f"target position lies inside {hit}; residual at the start "
             f"{outcome.evaluation.position_error_m * 1e3:.1f} mm", started, q_full_ref,
         )
-    frozen = None
-    if not params.move_other_arm:
-        other = "right" if arm == "left" else "left"
-        frozen = np.array(
-            [s.model.joints[j].idx_v for j in sorted(_arm_chain_joints(s.model, other))], dtype=int
-        )
-    outcome = s.solve_pose(q_red, hand, target, cons, params, deadline, frozen, env)
+    frozen_joints: set[int] = set()
+    if not params.move_other_arm and not params.hold_other_hand:
+        frozen_joints |= _arm_chain_joints(s.model, "right" if arm == "left" else "left")
+    if not params.move_torso:
+        frozen_joints |= {j for j in range(s.model.njoints) if s.model.names[j].startswith("torso_")}
+    frozen = np.array([s.model.joints[j].idx_v for j in sorted(frozen_joints)], dtype=int) if frozen_joints else None
+    outcome = s.solve_pose(q_red, hand, target, cons, params, deadline, frozen, env, held)
     reason, message = _classify(outcome, params)
     fallback = params.fallback_leg_weight
     if reason in _RETRIABLE and fallback is not None and fallback < params.leg_weight:
         # the still-legs metric failed: let the legs move more (hips back, lean) and try again
         retry_params = replace(params, leg_weight=fallback)
-        retry = s.solve_pose(q_red, hand, target, cons, retry_params, deadline, frozen, env)
+        retry = s.solve_pose(q_red, hand, target, cons, retry_params, deadline, frozen, env, held)
         retry = replace(retry, iterations=retry.iterations + outcome.iterations)
         retry_reason, retry_message = _classify(retry, retry_params)
         if retry_reason is None or retry.evaluation.position_error_m < outcome.evaluation.position_error_m:
@@ -287,6 +312,21 @@ def _environment(s: WholeBodySolver, obstacles: object) -> Environment | None:
     if not all(isinstance(o, BoxObstacle) for o in items):
         raise _Answer(Infeasibility.INVALID_INPUT, "obstacles must be a sequence of BoxObstacle")
     return Environment(items, s.ik.collision, _radii(s)) if items else None
+
+
+def _held_items(s: WholeBodySolver, held: object, env: Environment | None) -> HeldItems | None:
+    if held is None or held == ():
+        return None
+    try:
+        items = tuple(held)  # type: ignore[arg-type]
+    except TypeError:
+        raise _Answer(Infeasibility.INVALID_INPUT, "held must be a sequence of HeldItem") from None
+    if not all(isinstance(h, HeldItem) for h in items):
+        raise _Answer(Infeasibility.INVALID_INPUT, "held must be a sequence of HeldItem")
+    try:
+        return HeldItems(items, s.ik, _radii(s), env.obstacles if env else ()) if items else None
+    except IkInputError as err:
+        raise _Answer(Infeasibility.INVALID_INPUT, str(err)) from None
 
 
 def _prepare(ik: IkModel, arm: str, frame: str, q_init: object) -> tuple[int, np.ndarray]:
@@ -310,6 +350,7 @@ def solve_reach(problem: ReachProblem, params: IkParams | None = None) -> IkResu
         hand, q_full = _prepare(s.ik, problem.arm, problem.frame, problem.q_init)
         target = _check_target(problem.target, "target")
         env = _environment(s, problem.obstacles)
+        held = _held_items(s, getattr(problem, "held", ()), env)
     except _Answer as answer:
         try:
             fallback = _check_q(s.ik, problem.q_init)
@@ -317,9 +358,11 @@ def solve_reach(problem: ReachProblem, params: IkParams | None = None) -> IkResu
             fallback = np.full(s.ik.full.nq, np.nan)  # no valid configuration to give back
         return _result(s, fallback, None, answer.reason, answer.message, started, fallback)
     q_red = _clip_to_limits(s.ik, s.ik.reduce(q_full))
-    cons = _constraints(s, q_red, params)
+    cons = _keep_other_hand(s, problem.arm, _constraints(s, q_red, params), params)
+    if held:
+        held.skip_touching(s.data, params.margin_m)
     return _solve_one(
-        s, q_red, q_full, hand, problem.arm, target, cons, params, started + params.time_limit_s, started, env
+        s, q_red, q_full, hand, problem.arm, target, cons, params, started + params.time_limit_s, started, env, held
     )
 
 
@@ -332,6 +375,7 @@ def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None)
     try:
         hand, q_full = _prepare(s.ik, problem.arm, problem.frame, problem.q_init)
         env = _environment(s, problem.obstacles)
+        held = _held_items(s, getattr(problem, "held", ()), env)
         try:
             targets = sample_path(problem.path, params.n_traj)
         except (IkInputError, AttributeError, TypeError, ValueError) as err:
@@ -345,7 +389,9 @@ def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None)
             compute_time_s=time.perf_counter() - started,
         )
     q_red = _clip_to_limits(s.ik, s.ik.reduce(q_full))
-    cons = _constraints(s, q_red, params)
+    cons = _keep_other_hand(s, problem.arm, _constraints(s, q_red, params), params)
+    if held:
+        held.skip_touching(s.data, params.margin_m)
     deadline = started + params.time_limit_s
     results: list[IkResult] = []
     clearances: list[float] = []
@@ -353,14 +399,14 @@ def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None)
     message = ""
     for k, target in enumerate(targets):
         t0 = time.perf_counter()
-        res = _solve_one(s, q_red, q_full, hand, problem.arm, target, cons, params, deadline, t0, env)
+        res = _solve_one(s, q_red, q_full, hand, problem.arm, target, cons, params, deadline, t0, env, held)
         results.append(res)
         if not res.feasible:
             reason, message = res.reason, f"waypoint {k} of {len(targets)}: {res.message}"
             break
         q_next = s.ik.reduce(res.q)
         if params.segment_checks > 0:
-            clearance, kind = _segment_clearance(s, q_red, q_next, params, env)
+            clearance, kind = _segment_clearance(s, q_red, q_next, params, env, held)
             clearances.append(clearance)
             if clearance < 0.0:
                 reason = kind
@@ -383,21 +429,26 @@ def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None)
 
 
 def _segment_clearance(
-    s: WholeBodySolver, q_a: np.ndarray, q_b: np.ndarray, params: IkParams, env: Environment | None
+    s: WholeBodySolver, q_a: np.ndarray, q_b: np.ndarray, params: IkParams, env: Environment | None,
+    held: HeldItems | None = None,
 ) -> tuple[float, Infeasibility]:
-    """Smallest distance (considered pairs and obstacles) at `segment_checks` configurations
+    """Smallest distance (considered pairs, obstacles, held items) at `segment_checks` configurations
     interpolated in joint space strictly between two waypoints [m], and which kind it was."""
     best, kind = math.inf, Infeasibility.SELF_COLLISION
     m = params.segment_checks
     for i in range(1, m + 1):
         q = pin.interpolate(s.model, q_a, q_b, i / (m + 1))
-        distances = s.update(q, with_distances=True, placements=bool(env))
+        distances = s.update(q, with_distances=True, placements=bool(env) or bool(held))
         if distances.size and float(distances.min()) < best:
             best, kind = float(distances.min()), Infeasibility.SELF_COLLISION
         if env:
             _, d_env, _ = env.hits(s.gdata.oMg, params.influence_m)
             if d_env < best:
                 best, kind = d_env, Infeasibility.OBSTACLE_COLLISION
+        if held:
+            _, d_held, _ = held.hits(s.data, s.gdata, params.influence_m)
+            if d_held < best:
+                best, kind = d_held, Infeasibility.SELF_COLLISION
     return best, kind
 
 

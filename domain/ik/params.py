@@ -44,6 +44,16 @@ class IkParams:
         of a trajectory (joint-space interpolation; 0: none) [-].
     move_other_arm: let the arm that does not carry the task move too (for balance); off by
         default, which keeps the other arm still and the motion predictable.
+    move_torso: let the torso joints move; off, the arm alone does the task (e.g. while the other
+        hand holds an item still in the world: a torso turn swings it along).
+    hold_other_hand: keep the other hand's tool frame where it is in the world (a hard task, 6
+        rows of level 1; its arm then moves, against move_other_arm): the hand that holds an item
+        still while this one works, even when the torso turns (a turn of 0.4 rad otherwise swung a
+        held cup 25 cm).
+    upright_base: keep the pelvis's orientation at q_init (a hard task, 3 rows of level 1), as a
+        walking controller that balances with its legs does: a plan that rolls or turns the pelvis
+        is not the motion such a robot makes (in the sim, pelvis turns of 4-8 deg in the plan put the
+        hand 3-7 cm off). Off by default (the thesis's free whole-body IK).
     """
 
     n_collision: int = 30
@@ -69,6 +79,9 @@ class IkParams:
     max_base_shift_m: float | None = 0.02
     segment_checks: int = 3
     move_other_arm: bool = False
+    move_torso: bool = True
+    hold_other_hand: bool = False
+    upright_base: bool = False
 
     def __post_init__(self) -> None:
         if self.n_collision < 0:

@@ -8,6 +8,7 @@ import numpy as np
 import pinocchio as pin
 
 from domain.ik.environment import BoxObstacle
+from domain.ik.held import HeldItem
 from domain.ik.paths import EndEffectorPath
 
 
@@ -21,6 +22,8 @@ class ReachProblem:
         the feet stay where they are in q_init and the CoM stays over them.
     frame: 'tool' for the grasp centre of the arm's hand, or a frame name of the arm's chain.
     obstacles: static boxes (table top, door leaf) every robot link must keep `margin_m` from.
+    held: items in the hands (at most one each), which must keep `margin_m` from the body, the
+        other arm and each other (their own hand holds them).
     """
 
     arm: str
@@ -28,6 +31,7 @@ class ReachProblem:
     q_init: np.ndarray
     frame: str = "tool"
     obstacles: tuple[BoxObstacle, ...] = ()
+    held: tuple[HeldItem, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -39,3 +43,4 @@ class TrajectoryProblem:
     q_init: np.ndarray
     frame: str = "tool"
     obstacles: tuple[BoxObstacle, ...] = ()
+    held: tuple[HeldItem, ...] = ()

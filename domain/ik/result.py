@@ -39,6 +39,8 @@ class IkResult:
     compute_time_s: wall-clock time of the call [s].
     min_obstacle_distance_m / closest_obstacle: smallest robot-obstacle distance computed at q
         (inf if no obstacle, or none near) and the (robot geometry, obstacle) names [m].
+    min_held_distance_m / closest_held: smallest distance of a held item to the body or the other
+        item at q (inf if nothing is held, or nothing near) and the pair's names [m].
     """
 
     feasible: bool
@@ -55,6 +57,8 @@ class IkResult:
     compute_time_s: float
     min_obstacle_distance_m: float = float("inf")
     closest_obstacle: tuple[str, str] = ("", "")
+    min_held_distance_m: float = float("inf")
+    closest_held: tuple[str, str] = ("", "")
 
 
 @dataclass(frozen=True)

@@ -22,12 +22,13 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pinocchio as pin
 
 from domain.ik.environment import Environment, ObstacleHit
+from domain.ik.held import HeldHit, HeldItems
 from domain.ik.ik_model import IkModel
 from domain.ik.joint_limits import limit_gradient, wln_weights
 from domain.ik.params import IkParams
@@ -40,6 +41,8 @@ COM_INFLUENCE_M = 0.03
 BASE_INFLUENCE_M = 0.02
 OBSTACLE_KEY = 10_000
 """Active-set keys from here on are robot-obstacle pairs (below: self-collision pairs)."""
+HELD_KEY = 20_000
+"""Active-set keys from here on are held-item pairs."""
 """The pelvis bound enters the active set when the base is within this of it [m]."""
 LM_FACTOR = 0.02
 """Sugihara damping E = LM_FACTOR |e|^2 (thesis-era LM uses 1/2; measured: 0.02 converges in fewer iterations) [-]."""
@@ -58,6 +61,12 @@ class Constraints:
     com_target_xy: np.ndarray
     polygon: SupportPolygon
     q_reference: np.ndarray
+    base_rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
+    """The pelvis's world orientation at the start (held when IkParams.upright_base)."""
+    com_height_m: float = 0.0
+    """The CoM's height at the start [m] (held when IkParams.upright_base)."""
+    kept: tuple[tuple[int, pin.SE3], ...] = ()
+    """Frames kept at their world pose like the soles (the other hand, holding an item still)."""
 
 
 @dataclass(frozen=True)
@@ -72,6 +81,9 @@ class Evaluation:
     closest_pair: int
     obstacle_distance_m: float = math.inf
     closest_obstacle: tuple[str, str] = ("", "")
+    held_distance_m: float = math.inf
+    closest_held: tuple[str, str] = ("", "")
+    kept_error_m: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -88,6 +100,7 @@ class SolveOutcome:
     balance_bound: bool = False
     base_bound: bool = False
     obstacle_blocked: bool = False
+    held_blocked: bool = False
 
 
 _GJK_GUESS = np.array([1.0, 0.0, 0.0])
@@ -146,6 +159,8 @@ class WholeBodySolver:
         self._weights_for: tuple[float, float] | None = None
         self._weights = np.ones(nv)
         self._upper = ik_model.q_upper[self._joint_q]
+        self._base_rotation_rows = np.zeros((3, nv))
+        self._base_rotation_rows[:, 3:6] = np.eye(3)
 
     def _group_weights(self, params: IkParams) -> np.ndarray:
         """Joint-space metric: legs (and the floating base they carry) and torso cost more than arms."""
@@ -253,10 +268,14 @@ class WholeBodySolver:
                 _norm(pin.log3(s.rotation.T @ sole.rotation)),
             )
         margin = cons.polygon.signed_distance(self.data.com[0][:2])
+        kept = 0.0
+        for fid, pose in cons.kept:
+            f = self.data.oMf[fid]
+            kept = max(kept, _norm(f.translation - pose.translation), 0.1 * _norm(pin.log3(f.rotation.T @ pose.rotation)))
         if distances.size:
             k = int(np.argmin(distances))
-            return Evaluation(pos, rot, feet, margin, float(distances[k]), k)
-        return Evaluation(pos, rot, feet, margin, math.inf, -1)
+            return Evaluation(pos, rot, feet, margin, float(distances[k]), k, kept_error_m=kept)
+        return Evaluation(pos, rot, feet, margin, math.inf, -1, kept_error_m=kept)
 
     # ------------------------------------------------------------------ solve
     def solve_pose(
@@ -269,10 +288,12 @@ class WholeBodySolver:
         deadline: float,
         frozen_v: np.ndarray | None = None,
         env: Environment | None = None,
+        held: HeldItems | None = None,
     ) -> SolveOutcome:
         """Iterate from reduced configuration q0 towards `target` for frame `hand`.
 
         frozen_v: velocity indices that must not move (e.g. the other arm's joints).
+        held: items in the hands, kept clear of the body and of each other like link pairs.
         """
         model = self.model
         nv = model.nv
@@ -286,23 +307,30 @@ class WholeBodySolver:
         balance_bound = False
         base_bound = False
         obstacle_blocked = False
+        held_blocked = False
         timed_out = False
         converged = False
         iterations = 0
         identity = np.eye(nv)
         while True:
-            distances = self.update(q, with_distances=True, placements=bool(env))
+            distances = self.update(q, with_distances=True, placements=bool(env) or bool(held))
             ev = self.evaluate(q, hand, target, cons, distances)
             hits: list[ObstacleHit] = []
+            held_hits: list[HeldHit] = []
             if env:
                 hits, env_min, env_names = env.hits(self.gdata.oMg, params.influence_m)
                 ev = replace(ev, obstacle_distance_m=env_min, closest_obstacle=env_names)
+            if held:
+                held_hits, held_min, held_names = held.hits(self.data, self.gdata, params.influence_m)
+                ev = replace(ev, held_distance_m=held_min, closest_held=held_names)
             score = ev.position_error_m + 0.1 * ev.rotation_error_rad
             ok_constraints = (
                 ev.feet_error_m <= params.feet_tolerance_m
                 and ev.com_margin_m >= params.com_margin_m - 1e-3
                 and ev.min_distance_m >= params.margin_m
                 and ev.obstacle_distance_m >= params.margin_m
+                and ev.held_distance_m >= params.margin_m
+                and ev.kept_error_m <= params.accept_position_m
             )
             improved = best is None or score < 0.99 * best[0]
             if ok_constraints and (best is None or score < best[0]):
@@ -335,13 +363,20 @@ class WholeBodySolver:
 
             # level 1: feet + CoM
             rows, rhs = [], []
-            for fid, sole in zip(cons.sole_frames, cons.sole_targets, strict=True):
+            for fid, sole in (*zip(cons.sole_frames, cons.sole_targets, strict=True), *cons.kept):
                 e, mt = frame_error(self.data, fid, sole)
                 rows.append(frame_task_jacobian(model, self.data, fid, mt))
                 rhs.append(e)
             if params.com_mode == "hold":
                 rows.append(self._jcom[:2])
                 rhs.append(cons.com_target_xy - self.data.com[0][:2])
+            if params.upright_base:
+                # the free flyer's angular velocity is in the pelvis frame: R_next = R exp(w)
+                rows.append(self._base_rotation_rows)
+                rhs.append(pin.log3(self.data.oMi[1].rotation.T @ cons.base_rotation))
+                # and the CoM's height, which such a controller regulates (a raised arm lowers the pelvis)
+                rows.append(self._jcom[2:3])
+                rhs.append(np.array([cons.com_height_m - self.data.com[0][2]]))
             a1 = np.vstack(rows)
             b1 = np.concatenate(rhs)
 
@@ -368,6 +403,13 @@ class WholeBodySolver:
                 near_rhs[key] = -params.damper_gain * (hit.distance_m - safe)
                 if hit.distance_m < safe:
                     active.append(key)
+            for i, pair in enumerate(held_hits):
+                # a held item and a body that may move too: d' = n . (v_p2 - v_p1); entered only when
+                # the step would violate it (as an equality it held a cup 12 mm over the table: no lift)
+                key = HELD_KEY + i
+                near_rows[key] = self.point_row(pair.joint2, pair.point2, pair.normal) - self.point_row(
+                    pair.joint1, pair.point1, pair.normal)
+                near_rhs[key] = -params.damper_gain * (pair.distance_m - safe)
             if params.max_base_shift_m is not None:
                 # pelvis task interval: the base may move at most max_base_shift_m in x and y
                 rot = self.data.oMi[1].rotation
@@ -420,7 +462,8 @@ class WholeBodySolver:
                     break
                 active.extend(violated)
             blocked = any(0 <= k < OBSTACLE_KEY and self._distal[k] for k in active)
-            obstacle_blocked = any(k >= OBSTACLE_KEY for k in active)
+            obstacle_blocked = any(OBSTACLE_KEY <= k < HELD_KEY for k in active)
+            held_blocked = any(k >= HELD_KEY for k in active)
             balance_bound = any(-100 < k < 0 for k in active)
             base_bound = any(k <= -100 for k in active)
             peak = float(np.abs(dq).max())
@@ -442,4 +485,5 @@ class WholeBodySolver:
             balance_bound=balance_bound,
             base_bound=base_bound,
             obstacle_blocked=obstacle_blocked,
+            held_blocked=held_blocked,
         )

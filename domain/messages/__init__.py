@@ -15,8 +15,10 @@ from domain.messages.perception import ObjectPose, TrackRequest
 from domain.messages.planning import (
     ArmMotionPlan,
     ArmMotionRequest,
+    BoxShape,
     FootstepPlan,
     FootstepPlanRequest,
+    HeldItemShape,
 )
 from domain.messages.robot import (
     CommandAck,
@@ -50,6 +52,8 @@ __all__ = [
     "ActorHealth",
     "ArmMotionPlan",
     "ArmMotionRequest",
+    "BoxShape",
+    "HeldItemShape",
     "CommandAck",
     "Disturbance",
     "DisturbanceAck",

@@ -45,11 +45,40 @@ class FootstepPlan:
     stats: dict[str, float] = field(default_factory=dict)
 
 
+@message("HeldItemShape")
+@dataclass(frozen=True)
+class HeldItemShape:
+    """An item a hand holds, for the IK's collision checks: the holding arm (left, right), the
+    item's name, a cylinder (radius, half height [m]) and its centre pose in the arm's tool frame
+    (the cylinder's axis is the pose's z axis) as the grasp measured it."""
+
+    arm: str
+    name: str
+    radius_m: float
+    half_height_m: float
+    in_tool: Pose
+
+
+@message("BoxShape")
+@dataclass(frozen=True)
+class BoxShape:
+    """A static box obstacle for the IK (a table top): its name, centre pose and half extents (3,) [m]."""
+
+    name: str
+    pose: Pose
+    half_extents: np.ndarray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "half_extents", frozen_array(self.half_extents, np.float64, (3,), "BoxShape.half_extents"))
+
+
 @message("ArmMotionRequest")
 @dataclass(frozen=True)
 class ArmMotionRequest:
-    """Plan an arm motion: `kind` "reach" (to `target`) or a named path ("door", "pour"), for
-    `arm` (left, right), target hand pose in `frame`, and parameter overrides (n_collision, n_traj, speed)."""
+    """Plan an arm motion: `kind` "reach" (to `target`) or a named path ("approach", "pour"), for
+    `arm` (left, right), target hand pose in `frame`, parameter overrides (n_collision, n_traj,
+    speed, ...; docs/ik.md), the items the hands hold (kept clear of the body and each other) and
+    static obstacles (kept clear of the body and the held items)."""
 
     stamp: Stamp
     arm: str
@@ -57,6 +86,12 @@ class ArmMotionRequest:
     target: Pose
     frame: str = "world"
     params: dict[str, Any] = field(default_factory=dict)
+    held: tuple[HeldItemShape, ...] = ()
+    obstacles: tuple[BoxShape, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "held", tuple(self.held))
+        object.__setattr__(self, "obstacles", tuple(self.obstacles))
 
 
 @message("ArmMotionPlan")

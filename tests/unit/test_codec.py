@@ -21,6 +21,7 @@ from domain.messages import (
     ActorHealth,
     ArmMotionPlan,
     ArmMotionRequest,
+    BoxShape,
     CommandAck,
     Disturbance,
     DisturbanceAck,
@@ -31,6 +32,7 @@ from domain.messages import (
     FootstepPlanRequest,
     Goal,
     GripperCommand,
+    HeldItemShape,
     Imu,
     JointState,
     JointTrajectoryCommand,
@@ -160,6 +162,8 @@ def symbol_states(draw: st.DrawFn) -> SymbolState:
 sides = st.sampled_from(["left", "right"])
 steps = st.builds(StepTarget, side=sides, pose=mat(4, 4), swing_height_m=st.one_of(st.none(), finite),
                   duration_s=st.one_of(st.none(), finite))
+boxes = st.builds(BoxShape, name=names, pose=poses, half_extents=vec(3))
+held_shapes = st.builds(HeldItemShape, arm=sides, name=names, radius_m=finite, half_height_m=finite, in_tool=poses)
 STRATEGIES.update({
     JointTrajectoryCommand: trajectories(),
     GripperCommand: st.builds(GripperCommand, stamp=stamps, command_id=names, side=sides, close=st.booleans()),
@@ -189,8 +193,12 @@ STRATEGIES.update({
                                    time_budget_s=finite, params=st.dictionaries(names, json_values, max_size=3)),
     FootstepPlan: st.builds(FootstepPlan, stamp=stamps, status=names, reason=text, steps=st.lists(steps, max_size=3).map(tuple),
                             stats=st.dictionaries(names, finite, max_size=4)),
+    HeldItemShape: held_shapes,
+    BoxShape: boxes,
     ArmMotionRequest: st.builds(ArmMotionRequest, stamp=stamps, arm=sides, kind=names, target=poses, frame=names,
-                                params=st.dictionaries(names, json_values, max_size=3)),
+                                params=st.dictionaries(names, json_values, max_size=3),
+                                held=st.lists(held_shapes, max_size=2).map(tuple),
+                                obstacles=st.lists(boxes, max_size=2).map(tuple)),
     ArmMotionPlan: arm_plans(),
     SymbolState: symbol_states(),
     TaskPlan: st.builds(TaskPlan, stamp=stamps, goal_id=names, actions=st.lists(text, max_size=4).map(tuple), cause=text,
@@ -248,6 +256,14 @@ def test_arrays_of_every_dtype_and_shape_round_trip(array: np.ndarray) -> None:
     back = decode(encode(msg), EchoRequest)
     assert back.data is not None and back.data.dtype == array.dtype and back.data.shape == array.shape
     assert np.array_equal(back.data, array, equal_nan=array.dtype.kind == "f")
+
+
+def test_a_plain_map_with_the_type_key_round_trips_and_is_not_read_as_a_message() -> None:
+    """Counters or parameters named like the codec's type key ("_type") stay a map (hypothesis found it)."""
+    msg = ActorHealth(stamp=Stamp(0.0, 0.0), actor="a", state="running", pid=1, uptime_s=0.0,
+                      counters={"_type": 0, "ndarray": 2})
+    back = decode(encode(msg))
+    assert back.counters == {"_type": 0, "ndarray": 2}
 
 
 def test_empty_cloud_round_trips() -> None:

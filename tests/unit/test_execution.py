@@ -18,11 +18,15 @@ from domain.execution import (
     Pour,
     ReachGrasp,
     UnknownAction,
+    bottle_placement,
+    cup_spot,
+    hold_in_tool,
     lifted,
     parse_action,
-    pour_poses,
     side_grasp,
     target_moved,
+    tilted_top,
+    upright_hold_tool,
 )
 from domain.execution.errors import ExecutionError
 
@@ -94,29 +98,66 @@ def test_bad_geometry_input_is_refused() -> None:
         lifted(np.eye(4), math.inf)
 
 
-@given(tilt=st.floats(0.9, 1.4), clearance=st.floats(0.0, 0.15), dx=st.floats(-0.1, 0.1))
-def test_pour_places_the_cup_at_the_spot_and_the_tilted_bottle_top_over_its_opening(
-        tilt: float, clearance: float, dx: float) -> None:
+UP = np.array([0.0, 0.0, 1.0])
+
+
+def _grasp(name: str, side: str, centre: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A side grasp's measured hold (centre and upright axes in the tool frame)."""
+    return hold_in_tool(side_grasp(centre, ITEMS[name], side, np.zeros(2)), centre)
+
+
+@given(x=st.floats(0.25, 0.6), y=st.floats(-0.4, 0.4), z=st.floats(0.7, 1.2), viewer_y=st.floats(-0.3, 0.3))
+def test_a_held_item_turned_about_its_axis_stays_upright_at_the_centre_with_the_hand_away_from_the_viewer(
+        x: float, y: float, z: float, viewer_y: float) -> None:
+    offset, rotation = _grasp("cup", "right", np.array([0.5, -0.22, 0.8]))
+    centre, viewer = np.array([x, y, z]), np.array([0.0, viewer_y])
+    tool = upright_hold_tool(centre, viewer, offset, rotation)
+    assert np.allclose(tool[:3, 3] + tool[:3, :3] @ offset, centre)
+    assert np.allclose((tool[:3, :3] @ rotation)[:, 2], UP)  # the item's axis stays vertical
+    approach = -tool[:2, 2] / np.linalg.norm(tool[:2, 2])
+    away = (centre[:2] - viewer) / np.linalg.norm(centre[:2] - viewer)
+    assert approach @ away == pytest.approx(1.0)
+
+
+@given(tilt=st.floats(1.05, 1.4), clearance=st.floats(0.05, 0.2), pivot_up=st.floats(0.0, 0.1),
+       dx=st.floats(0.35, 0.5), dy=st.floats(-0.15, 0.05), side=st.sampled_from(["left", "right"]))
+@settings(max_examples=60)
+def test_the_tilted_bottle_top_ends_clear_above_the_cup_placed_by_the_pour_geometry(
+        tilt: float, clearance: float, pivot_up: float, dx: float, dy: float, side: str) -> None:
     bottle, cup = ITEMS["plastic_bottle"], ITEMS["cup"]
-    cup_c, bottle_c = np.array([0.5, -0.22, 0.92]), np.array([0.5 + dx, 0.22, 0.93])
-    hold_tool = side_grasp(cup_c, cup, "right", np.zeros(2))
-    pour_tool = side_grasp(bottle_c, bottle, "left", np.zeros(2))
-    spot = np.array([0.45, -0.05, 0.9])
-    placed = pour_poses(hold_tool, cup_c, cup, pour_tool, bottle_c, bottle, spot, clearance, tilt, lift_m=0.05)
-    # hands keep their orientation and move with the items they hold
-    assert np.allclose(placed.hold_tool[:3, :3], hold_tool[:3, :3])
-    assert np.allclose(placed.hold_tool[:3, 3] - hold_tool[:3, 3], spot - cup_c)
-    bottle_after = bottle_c + (placed.pour_tool[:3, 3] - pour_tool[:3, 3])
-    assert np.allclose(bottle_after, placed.pivot + [0, 0, bottle.half_height_m])  # the pivot is its bottom
-    # beside the cup, on the bottle's side, clear of it
-    gap = np.linalg.norm(bottle_after[:2] - spot[:2])
-    assert gap > bottle.radius_m + cup.radius_m
-    # lifted and tilted about its bottom toward the cup: the top is over the cup's axis, above the rim
-    toward = np.append((spot[:2] - bottle_after[:2]) / gap, 0.0)
-    axis = math.sin(tilt) * toward + math.cos(tilt) * np.array([0, 0, 1.0])
-    top = placed.pivot + [0, 0, 0.05] + axis * 2 * bottle.half_height_m
-    assert np.allclose(top[:2], spot[:2], atol=1e-9)
-    assert top[2] == pytest.approx(spot[2] + cup.half_height_m + clearance)
+    mirror = 1.0 if side == "left" else -1.0
+    offset, rotation = _grasp("plastic_bottle", side, np.array([0.5, 0.22 * mirror, 0.9]))
+    spot = np.array([dx, dy * mirror, 0.85])
+    shoulder = np.array([0.0, 0.2 * mirror])
+    tool = bottle_placement(spot, shoulder, offset, rotation, bottle, cup, np.array([0.0, mirror]), tilt, clearance,
+                            pivot_up)
+    centre = tool[:3, 3] + tool[:3, :3] @ offset
+    assert np.allclose((tool[:3, :3] @ rotation)[:, 2], UP)  # upright before the tilt
+    assert (centre[1] - spot[1]) * mirror > 0  # on its hand's side of the cup
+    assert np.linalg.norm(centre[:2] - spot[:2]) > bottle.radius_m + cup.radius_m  # beside it, clear
+    top, pivot, axis = tilted_top(tool, centre, bottle, spot - centre, tilt, pivot_up)
+    assert np.allclose(pivot, centre - UP * (bottle.half_height_m - pivot_up))
+    assert np.allclose(axis, -tool[:3, 2]) or np.allclose(axis, tool[:3, 2])  # about the approach axis
+    assert np.linalg.norm(top[:2] - spot[:2]) < 1e-3  # over the cup's axis
+    assert np.allclose(cup_spot(top, cup, clearance), spot, atol=1e-3)  # the rim `clearance` below it
+    assert (top[:2] - (centre[:2])) @ (spot[:2] - centre[:2]) > 0  # the top leans toward the cup
+
+
+def test_pour_geometry_refuses_bad_numbers() -> None:
+    bottle, cup = ITEMS["plastic_bottle"], ITEMS["cup"]
+    offset, rotation = _grasp("plastic_bottle", "left", np.array([0.5, 0.22, 0.9]))
+    tool = upright_hold_tool(np.array([0.45, 0.1, 0.95]), np.zeros(2), offset, rotation)
+    with pytest.raises(ExecutionError, match="tilt_rad"):
+        tilted_top(tool, np.array([0.45, 0.1, 0.95]), bottle, np.array([0, -1.0, 0]), 2.0, 0.1)
+    with pytest.raises(ExecutionError, match="pivot_up_m"):
+        tilted_top(tool, np.array([0.45, 0.1, 0.95]), bottle, np.array([0, -1.0, 0]), 1.2, 0.5)
+    with pytest.raises(ExecutionError, match="clearance_m"):
+        cup_spot(np.zeros(3), cup, -0.1)
+    with pytest.raises(ExecutionError, match="side"):
+        bottle_placement(np.array([0.45, 0.0, 0.85]), np.zeros(2), offset, rotation, bottle, cup, np.zeros(2), 1.2,
+                         0.1, 0.1)
+    with pytest.raises(ExecutionError, match="viewer"):
+        upright_hold_tool(np.array([0.0, 0.0, 0.9]), np.zeros(2), offset, rotation)
 
 
 @given(moved=st.floats(0.0, 0.2), done=st.integers(0, 8))
