@@ -32,6 +32,7 @@ from domain.ik import (
     HeldItem,
     IkInputError,
     IkParams,
+    frame_pose,
     load_ik_model,
 )
 from domain.ik.requests import KINDS, motion_problem
@@ -126,6 +127,16 @@ class IkActor(Actor):
             return self._infeasible(plan)
         self.counters["plans_feasible" if plan.feasible else "plans_infeasible"] += 1
         ik = plan.ik
+        if not plan.feasible:  # what was asked, for the operator (and the logs of a failed task)
+            last = ik.waypoints[-1] if hasattr(ik, "waypoints") and ik.waypoints else ik
+            self.log.info("plan_infeasible", kind=request.kind, arm=request.arm, reason=plan.message,
+                          target=[round(float(v), 3) for v in request.target.position],
+                          hand=[round(float(v), 3) for v in frame_pose(q_init, request.arm).translation],
+                          held=[h.name for h in held], obstacles=[o.name for o in obstacles],
+                          overrides={k: v for k, v in request.params.items() if k in OVERRIDES},
+                          closest_pair=list(getattr(last, "closest_pair", ())),
+                          closest_held=list(getattr(last, "closest_held", ())),
+                          closest_obstacle=list(getattr(last, "closest_obstacle", ())))
         return ArmMotionPlan(
             stamp=wall_stamp(), feasible=plan.feasible, reason=(str(plan.reason.value) if plan.reason else "") +
             (f": {plan.message}" if plan.message else ""),
