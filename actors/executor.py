@@ -112,12 +112,13 @@ class ExecutorActor(Actor):
         "correct_below_m": 0.015,
         "grasp_standoff_m": 0.012,
         "grasp_corrections": 1,
+        "empty_closure": 0.8,
         "grasp_correct_below_m": 0.015,
         "compensation": 0.0,
         "pour_spots": [[0.46, -0.05, 0.85], [0.5, -0.05, 0.85], [0.46, -0.1, 0.85], [0.5, 0.0, 0.85],
                        [0.46, -0.05, 0.9]],
         "pour_clearance_m": 0.16,
-        "pour_tilt_rad": 1.2,
+        "pour_tilt_rad": 1.4,
         "pour_pivot_up_m": 0.1,
         "pour_accept_m": 0.02,
         "pour_accept_rad": 0.05,
@@ -470,9 +471,11 @@ class ExecutorActor(Actor):
         latest tracked pose when it moved beyond the threshold. Returns the target reached for,
         the item centre it was planned for, and the re-plans done."""
         target = target_of(centre)
-        # to the pre-grasp pose straight, else through joint space (the straight line is often
-        # blocked by the body or the other arm); the last approach straight in
-        kinds = ("approach", "reach") if stage == "pregrasp" else ("approach",)
+        # straight, else through joint space: to the pre-grasp pose the straight line is often
+        # blocked by the body or the other arm; the last 10 cm straight in stalled 4.5 mm short of
+        # the IK's 3 mm acceptance once (between two poses this near, the joint-space motion is
+        # nearly straight too)
+        kinds = ("approach", "reach")
         try:
             plan = await self._plan(side, kinds, target, clock)
         except ActionFailed as exc:
@@ -516,8 +519,29 @@ class ExecutorActor(Actor):
                 positions=np.array([[self.home[n] for n in names]])), timeout=5.0, expected=CommandAck)
         await self._wait_until(float(ack.ends_at_s or self._sim_time()) + float(self.params["settle_s"]), clock)
 
+    def _closure(self, side: str) -> float:
+        """The gripper's closure 0..1 from the joint encoders (1: closed on nothing)."""
+        if self.joints is None:
+            raise ActionFailed("no joint state yet")
+        names = list(self.joints.names)
+        joint = talos.GRIPPER_JOINTS[side]
+        if joint not in names:
+            raise ActionFailed(f"no {joint} in the joint state")
+        return talos.gripper_closure(float(self.joints.position[names.index(joint)]))
+
+    async def _forget_holds(self, side: str, clock: PmeClock) -> None:
+        """Before a grasp: whatever this hand was taken to hold, it does not (the controller asks
+        for the grasp because the grounded state says so): forget it, and open the gripper if it
+        is closed (a grasp that closed on nothing, then dispatched again)."""
+        for item in [i for i, s in self.holding.items() if s == side]:
+            self.holding.pop(item)
+            self.log.info("hold_forgotten", item=item, side=side)
+        if self._closure(side) > 0.1:
+            await self._grip(side, False, clock)
+
     async def _reach_grasp(self, a: ReachGrasp, clock: PmeClock) -> str:
         side, item = ARM_SIDES[a.arm], ITEMS[a.item]
+        await self._forget_holds(side, clock)
         feedback = FeedbackParams(float(self.params["replan_threshold_m"]), int(self.params["max_replans"]),
                                   float(self.params["feedback_period_s"]))
         back = float(self.params["pregrasp_m"])
@@ -569,6 +593,11 @@ class ExecutorActor(Actor):
             await self._move(plan, f"correct-grasp-{a.item}-{k}", clock)
         miss = float(np.linalg.norm(self._tool(side)[:3, 3] - (centre + offset)))
         await self._grip(side, True, clock)
+        closure = self._closure(side)
+        if closure >= float(self.params["empty_closure"]):
+            await self._grip(side, False, clock)
+            raise ActionFailed(f"the {side} gripper closed on nothing (closure {closure:.2f}; hand {miss * 1e3:.0f} mm "
+                               f"from the grasp point): {a.item} was not between the fingers")
         self._remember_hold(a.item, side, centre)  # the hand now hides much of the item from the camera
         self.holding[a.item] = side
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)

@@ -30,7 +30,6 @@ from domain.robot.model import load_talos
 from domain.task.model import load_task
 
 PDDL_DIR = Path(__file__).resolve().parents[1] / "pddl"
-GRIPPER_CLOSED_RAD = -0.959931088597
 BASELINE_SAMPLES = 20
 
 
@@ -108,7 +107,7 @@ class GroundingActor(Actor):
             if side not in self.wrist_norm or len(self.baseline[side]) < BASELINE_SAMPLES:
                 continue
             grip = self.joints.position[index[talos.GRIPPER_JOINTS[side]]] if talos.GRIPPER_JOINTS[side] in index else 0.0
-            closed = float(np.clip(grip / GRIPPER_CLOSED_RAD, 0.0, 1.0))
+            closed = talos.gripper_closure(grip)
             load = max(0.0, self.wrist_norm[side] - float(np.mean(self.baseline[side])))
             moving = any(abs(float(self.joints.velocity[index[j]])) > float(self.params["still_rad_s"])
                          for j in (*talos.TORSO_JOINTS, *talos.ARM_JOINTS[side]) if j in index)

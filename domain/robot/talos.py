@@ -25,6 +25,14 @@ ARM_JOINTS: dict[str, tuple[str, ...]] = {
 }
 HEAD_JOINTS: tuple[str, ...] = ("head_1_joint", "head_2_joint")
 GRIPPER_JOINTS: dict[str, str] = {side: f"gripper_{side}_joint" for side in ("left", "right")}
+GRIPPER_OPEN_RAD = 0.0
+GRIPPER_CLOSED_RAD = -0.959931088597
+"""The gripper joint's open and fully closed positions [rad]."""
+
+
+def gripper_closure(position_rad: float) -> float:
+    """How far a gripper is closed, 0 (open) to 1 (fully: on nothing) [-], from its joint position [rad]."""
+    return min(1.0, max(0.0, float(position_rad) / GRIPPER_CLOSED_RAD))
 
 ACTUATED_JOINTS: tuple[str, ...] = (
     *LEG_JOINTS["left"],

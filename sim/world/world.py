@@ -35,8 +35,8 @@ from sim.world.pouring import PourState, pour_target_hit, scene_rules
 from sim.world.trajectory import JointTrajectory, ReferencePlayer, validate_trajectory
 from sim.world.truth import BodyPose, Contact, GroundTruth
 
-GRIPPER_OPEN_RAD = 0.0
-GRIPPER_CLOSED_RAD = -0.959931088597
+GRIPPER_OPEN_RAD = talos.GRIPPER_OPEN_RAD
+GRIPPER_CLOSED_RAD = talos.GRIPPER_CLOSED_RAD
 GRIPPER_MOVE_S = 0.6
 SIDES = ("left", "right")
 

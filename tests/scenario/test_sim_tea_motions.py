@@ -8,12 +8,11 @@ Grasp the cup (right) and the bottle (left), pick both, pour: the water must end
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 import pinocchio as pin
 import pytest
 
+from actors.executor import ExecutorActor
 from actors.ik import IkActor
 from domain.execution import (
     ITEMS,
@@ -37,12 +36,13 @@ from sim.walking.controller import WalkingController
 from sim.world import SimWorld
 from sim.world.world import GRIPPER_CLOSED_RAD
 
-START = (float(os.environ.get("X0", "-0.05")), 0.0, 0.0)  # as in deploy/systems/tea.toml
+START = (-0.05, 0.0, 0.0)  # as in deploy/systems/tea.toml
 LEGS = frozenset((*talos.LEG_JOINTS["left"], *talos.LEG_JOINTS["right"]))
 DEFAULTS = IkActor.DEFAULT_PARAMS
-STANDOFF_M, PREGRASP_M, LIFT_M = 0.012, 0.10, 0.15  # the executor's defaults
-POUR = {"tilt": 1.2, "clearance": 0.16, "pivot_up": 0.1}
-SPOTS = [(0.46, -0.05, 0.85), (0.5, -0.05, 0.85), (0.46, -0.1, 0.85), (0.5, 0.0, 0.85), (0.46, -0.05, 0.9)]
+EXECUTOR = ExecutorActor.DEFAULT_PARAMS
+STANDOFF_M, PREGRASP_M, LIFT_M = EXECUTOR["grasp_standoff_m"], EXECUTOR["pregrasp_m"], EXECUTOR["lift_m"]
+POUR = {"tilt": EXECUTOR["pour_tilt_rad"], "clearance": EXECUTOR["pour_clearance_m"], "pivot_up": EXECUTOR["pour_pivot_up_m"]}
+SPOTS = EXECUTOR["pour_spots"]
 UP = np.array([0.0, 0.0, 1.0])
 _CENTRE, _HALF = tea_world().supports["table"].box()
 TABLE = BoxObstacle(pin.SE3(np.eye(3), np.array(_CENTRE)), _HALF, "table")
@@ -78,7 +78,6 @@ class Robot:
         items = tuple(HeldItem(s, ITEMS[n].radius_m, ITEMS[n].half_height_m, pin.SE3(rot, off), n)
                       for n, (s, off, rot) in self.grasps.items())
         extra = {k: over.pop(k) for k in ("tilt_axis", "tilt_rad", "lift_m") if k in over}
-        over.setdefault("torso_weight", float(os.environ.get("TW0", "3")))
         params = IkParams(n_collision=DEFAULTS["n_collision"], n_traj=DEFAULTS["n_traj"], com_mode=DEFAULTS["com_mode"],
                           upright_base=DEFAULTS["upright_base"], max_base_shift_m=DEFAULTS["max_base_shift_m"],
                           **over)  # type: ignore[arg-type]
@@ -114,7 +113,7 @@ class Robot:
         grasp = translated(grasp, grasp[:3, 2] * STANDOFF_M)
         pre = translated(grasp, grasp[:3, 2] * PREGRASP_M)
         self.move(self.plan_holding(side, ("approach", "reach"), pre))
-        self.move(self.plan_holding(side, ("approach",), grasp))
+        self.move(self.plan_holding(side, ("approach", "reach"), grasp))
         miss = float(np.linalg.norm(self.tool(side)[:3, 3] - grasp[:3, 3]))
         self.walker.set_gripper(side, GRIPPER_CLOSED_RAD)
         self.world.run(0.7)
@@ -127,7 +126,7 @@ class Robot:
         return self.q()[:2] + np.array([forward, left])  # the robot faces +x here
 
 
-@pytest.mark.parametrize("seed", [int(s) for s in os.environ.get("SEEDS", "0,3").split(",")])
+@pytest.mark.parametrize("seed", [0, 3])
 def test_both_hands_pick_and_the_bottle_is_poured_into_the_cup(seed: int) -> None:
     robot = Robot(seed)
     bottle, cup = ITEMS["plastic_bottle"], ITEMS["cup"]
@@ -163,8 +162,8 @@ def test_both_hands_pick_and_the_bottle_is_poured_into_the_cup(seed: int) -> Non
         upright, centre = robot.tool("left"), robot.held("plastic_bottle")
         _, pivot, axis = tilted_top(upright, centre, bottle, robot.held("cup") - centre, POUR["tilt"], POUR["pivot_up"])
         plan = robot.plan("left", "pour", translated(upright, pivot - upright[:3, 3]), tilt_axis=axis,
-                          tilt_rad=POUR["tilt"], lift_m=0.0, hold_other_hand=True, accept_position_m=0.02,
-                          accept_rotation_rad=0.05)
+                          tilt_rad=POUR["tilt"], lift_m=0.0, hold_other_hand=True,
+                          accept_position_m=EXECUTOR["pour_accept_m"], accept_rotation_rad=EXECUTOR["pour_accept_rad"])
         if not plan.feasible:
             refused.append(plan.message)
             continue
