@@ -17,6 +17,7 @@ from actors.base import Actor
 from actors.runner import main_for
 from bus import keys as K
 from bus.session import wall_stamp
+from domain.errors import DomainError
 from domain.messages import (
     ActionCommand,
     ActionStatus,
@@ -135,7 +136,11 @@ class ControllerActor(Actor):
         while True:
             event = await self.events.get()
             for command in self.logic.handle(event):
-                self._carry_out(command)
+                try:
+                    self._carry_out(command)
+                except DomainError as exc:  # one bad command must not end the loop of every later event
+                    self.counters["commands_failed"] += 1
+                    self.log.error("command_failed", command=type(command).__name__, error=str(exc))
 
     def _carry_out(self, command: Command) -> None:
         if isinstance(command, RequestPlan):

@@ -496,12 +496,16 @@ class ExecutorActor(Actor):
             if target_moved(centre, now, feedback, replans):
                 self.log.info("replan_reach", item=a.item, stage=stage, moved_m=round(float(np.linalg.norm(now - centre)), 3),
                               replans=replans + 1)
-                target = translated(target, now - centre)  # the same grasp, moved with the item
-                centre = now
-                plan = await self._plan(side, "approach", target, clock)
-                with clock.phase("execution"):
-                    ends = await self._send(plan, f"{stage}-{a.item}-{replans + 1}")
+                moved = translated(target, now - centre)  # the same grasp, moved with the item
                 replans += 1
+                try:
+                    plan = await self._plan(side, kinds, moved, clock)
+                except ActionFailed as exc:  # keep going where it was going; the next look may do
+                    self.log.info("replan_refused", item=a.item, stage=stage, reason=str(exc))
+                    continue
+                target, centre = moved, now
+                with clock.phase("execution"):
+                    ends = await self._send(plan, f"{stage}-{a.item}-{replans}")
                 self.counters["local_replans"] += 1
         await self._wait_until(ends + float(self.params["settle_s"]), clock)
         return target, centre, replans
@@ -600,7 +604,10 @@ class ExecutorActor(Actor):
                                f"from the grasp point): {a.item} was not between the fingers")
         self._remember_hold(a.item, side, centre)  # the hand now hides much of the item from the camera
         self.holding[a.item] = side
-        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)
+        # straight up off the table: the table is no obstacle of this motion (the fingers start
+        # within the IK's margin of it, and the IK pinned them there)
+        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock,
+                                obstacles=False)
         await self._move(plan, f"settle-{a.item}", clock)
         return (f"grasped {a.item} with the {side} hand at {np.round(centre, 3).tolist()} (hand {miss * 1e3:.0f} mm "
                 f"from the grasp point) after {replans} re-plans")
@@ -608,7 +615,8 @@ class ExecutorActor(Actor):
     async def _pick(self, a: Pick, clock: PmeClock) -> str:
         side = ARM_SIDES[a.arm]
         self.picked_from[a.item] = self._held(a.item, side)
-        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["lift_m"])), clock)
+        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["lift_m"])), clock,
+                                obstacles=False)  # straight up off the table, as the settle lift
         await self._move(plan, f"pick-{a.item}", clock)
         return f"lifted {a.item} by {self.params['lift_m']} m"
 

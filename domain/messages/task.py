@@ -11,7 +11,7 @@ from domain.messages.base import message
 from domain.messages.stamp import Stamp
 
 TASK_STATES = (
-    "received", "rejected", "planning", "executing", "stopping", "verifying", "waiting", "succeeded", "failed",
+    "received", "rejected", "planning", "executing", "stopping", "verifying", "waiting", "recovering", "succeeded", "failed",
     "cancelled",
 )
 

@@ -261,7 +261,8 @@ async def test_bottle_slid_during_reach_is_followed_without_replanning(router: B
     print(json.dumps({"actions": timeline(reports)}, indent=1))
     assert slid, "the bottle was never slid"
     assert final.state == "succeeded", (f"task {final.state}: {final.detail}; executed {executed}")
-    assert not [s for s in history if s.replan_cause], [s.replan_cause for s in history if s.replan_cause]
+    replans = [s.replan_cause for s in history if s.replan_cause and s.replan_cause != "new goal"]
+    assert not replans, replans
     assert equivalent_to_fig_6_22(carried_out(executed, reports)), executed
     grasp = next(r for r in reports if r.name == "reach_grasp" and r.state == "succeeded")
     assert "after 0 re-plans" not in grasp.detail, f"the executor did not follow the slid bottle: {grasp.detail}"

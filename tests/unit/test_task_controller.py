@@ -231,3 +231,15 @@ def test_an_action_failing_again_and_again_is_not_retried_forever(tea, planner) 
     world.sense()
     replans = [c for c in world.log if isinstance(c, RequestPlan)][requests_before:]
     assert replans and "state changed" in replans[0].cause
+
+
+def test_every_phase_the_controller_reports_is_a_task_status_state() -> None:
+    """The actor publishes the phase as TaskStatus.state; 'recovering' once was not one, and the
+    controller's event loop died on the executor's loss."""
+    from domain.messages import Stamp, TaskStatus
+    from domain.task.controller import Phase
+
+    for phase in Phase:
+        if phase is Phase.IDLE:
+            continue
+        assert TaskStatus(stamp=Stamp(0.0, 0.0), goal_id="g", state=phase.value, detail="").state == phase.value
