@@ -198,7 +198,9 @@ class TaskControllerLogic:
         self.state = event.state
         if self.phase == Phase.WAITING and changed and event.state != self.planned_from:
             return self._replan("grounded state changed while no plan existed")
-        if self.phase == Phase.EXECUTING:
+        if self.phase == Phase.EXECUTING and not self._goal_holds():
+            # (once the goal holds, the rest of the action is its way out: an empty bottle that
+            # slipped while the hand came back upright stopped and replanned a finished task)
             action = self.plan[self.index]
             broken = violated(action.on, self.state)
             if broken:
@@ -278,8 +280,11 @@ class TaskControllerLogic:
             return self._replan(f"effects {' '.join(map(str, missing))} of {action} not sensed")
         return []
 
+    def _goal_holds(self) -> bool:
+        return all(lit.holds(self.state) for lit in self.goal)
+
     def _next_action(self, now: float) -> list[Command]:
-        if all(lit.holds(self.state) for lit in self.goal):
+        if self._goal_holds():
             self.phase = Phase.SUCCEEDED
             return [Report(self.goal_id, Phase.SUCCEEDED, f"goal reached after {len(self.history)} action(s)")]
         if self.index >= len(self.plan):

@@ -243,3 +243,26 @@ def test_every_phase_the_controller_reports_is_a_task_status_state() -> None:
         if phase is Phase.IDLE:
             continue
         assert TaskStatus(stamp=Stamp(0.0, 0.0), goal_id="g", state=phase.value, detail="").state == phase.value
+
+
+def test_once_the_goal_holds_a_broken_on_condition_of_the_last_action_does_not_stop_it(tea, planner) -> None:  # type: ignore[no-untyped-def]
+    """The water is in the cup while the pour hand comes back upright; the empty bottle slipping
+    out then (its grasp on-condition broken) is no reason to stop and replan."""
+    world = SymbolicWorld(tea, planner)
+    world.sense()
+    world.feed(GoalGiven("g", tea.goal, 0.0))
+    while world.running is None or not str(world.running.action).startswith("(pour"):
+        if world.running is not None:
+            world.finish()
+        else:
+            world.sense()
+    pour = world.running.action
+    poured = pour.apply(world.state)  # the effects are sensed while the action still runs
+    grasp = next(lit.atom for lit in pour.on if lit.atom.predicate == "grasp")
+    world.state = poured - {grasp}
+    world.sense()
+    assert world.stops == 0 and world.logic.phase == Phase.EXECUTING
+    world.running = None
+    world.feed(ActionFinished(world.logic.seq, True, "", world.time))
+    world.sense()
+    assert world.logic.phase == Phase.SUCCEEDED
