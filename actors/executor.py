@@ -110,7 +110,7 @@ class ExecutorActor(Actor):
         "pregrasp_m": 0.10,
         "corrections": 2,
         "correct_below_m": 0.015,
-        "grasp_standoff_m": 0.012,
+        "grasp_standoff_m": {"plastic_bottle": 0.012, "cup": 0.012},
         "grasp_corrections": 1,
         "empty_closure": 0.8,
         "grasp_correct_below_m": 0.015,
@@ -129,6 +129,7 @@ class ExecutorActor(Actor):
         "holding_speed": 0.3,
         "settle_s": 0.3,
         "perception_timeout_s": 5.0,
+        "tracked_within_s": 1.5,
         "fresh_s": 1.0,
         "ik_timeout_s": 15.0,
     }
@@ -177,9 +178,17 @@ class ExecutorActor(Actor):
         self.poses[pose.name] = self.last_poses[pose.name] = (time.monotonic(), pose)
 
     async def _start_perception(self) -> None:
-        """Look at the table and start the trackers; retries until the sim and tracker answer."""
+        """Look at the table and start the trackers; retries until the sim and tracker answer.
+        Items tracked already (a restarted executor: their poses keep coming) are left to their
+        tracks, and so are items a hand holds (grounded state): restarted from the table, the track
+        of a cup in the hand found nothing, and the bottle's was lost too in a run."""
         pitch, yaw = (float(v) for v in self.params["look"])
-        pending = dict(self.params["track"])
+        await asyncio.sleep(float(self.params["tracked_within_s"]))  # poses of running tracks arrive meanwhile
+        pending = {name: near for name, near in dict(self.params["track"]).items()
+                   if self._latest(name) is None and not any(self.symbols.get(f"(grasp {arm} {name})", False)
+                                                             for arm in ARM_SIDES)}
+        for name in set(self.params["track"]) - set(pending):
+            self.log.info("tracking_kept", item=name)
         looked = False
         while not looked or pending:
             try:
@@ -418,7 +427,7 @@ class ExecutorActor(Actor):
                                                      Rotation.from_matrix(rotation).as_quat())))
         return tuple(shapes)
 
-    async def _plan_once(self, side: str, kind: str, target: np.ndarray, clock: PmeClock, obstacles: bool = True,
+    async def _plan_once(self, side: str, kind: str, target: np.ndarray, clock: PmeClock, obstacles: bool = False,
                          **extra: Any) -> ArmMotionPlan:
         with clock.phase("planning"):
             plan = await self.request(IK_PLAN, ArmMotionRequest(
@@ -553,7 +562,7 @@ class ExecutorActor(Actor):
         grasp = side_grasp(centre, item, side, self._viewer_xy())
         # stand off along the approach: a hand 1.5 cm too deep, low or aside pushed the bottle over
         # (sim trials), one 1.5 cm short of the centre held it; tool +z points back along the approach
-        grasp = translated(grasp, grasp[:3, 2] * float(self.params["grasp_standoff_m"]))
+        grasp = translated(grasp, grasp[:3, 2] * float(dict(self.params["grasp_standoff_m"]).get(a.item, 0.0)))
         offset = grasp[:3, 3] - centre  # the grasp point relative to the item's centre
 
         def pregrasp(c: np.ndarray) -> np.ndarray:
@@ -604,10 +613,7 @@ class ExecutorActor(Actor):
                                f"from the grasp point): {a.item} was not between the fingers")
         self._remember_hold(a.item, side, centre)  # the hand now hides much of the item from the camera
         self.holding[a.item] = side
-        # straight up off the table: the table is no obstacle of this motion (the fingers start
-        # within the IK's margin of it, and the IK pinned them there)
-        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock,
-                                obstacles=False)
+        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)
         await self._move(plan, f"settle-{a.item}", clock)
         return (f"grasped {a.item} with the {side} hand at {np.round(centre, 3).tolist()} (hand {miss * 1e3:.0f} mm "
                 f"from the grasp point) after {replans} re-plans")
@@ -615,8 +621,7 @@ class ExecutorActor(Actor):
     async def _pick(self, a: Pick, clock: PmeClock) -> str:
         side = ARM_SIDES[a.arm]
         self.picked_from[a.item] = self._held(a.item, side)
-        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["lift_m"])), clock,
-                                obstacles=False)  # straight up off the table, as the settle lift
+        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["lift_m"])), clock)
         await self._move(plan, f"pick-{a.item}", clock)
         return f"lifted {a.item} by {self.params['lift_m']} m"
 
@@ -626,8 +631,7 @@ class ExecutorActor(Actor):
         support = self.world.supports[a.support]
         goal = self.picked_from.get(a.item, centre).copy()
         goal[2] = support.top_z + item.half_height_m + 0.005
-        # the item goes down onto the table: the table is no obstacle of this motion
-        plan = await self._plan(side, "reach", translated(self._tool(side), goal - centre), clock, obstacles=False)
+        plan = await self._plan(side, "reach", translated(self._tool(side), goal - centre), clock)
         await self._move(plan, f"put-{a.item}", clock)
         return f"put {a.item} on {a.support} at {np.round(goal, 3).tolist()}"
 
@@ -674,7 +678,7 @@ class ExecutorActor(Actor):
         tilt, clearance = float(self.params["pour_tilt_rad"]), float(self.params["pour_clearance_m"])
         pivot_up, accept = float(self.params["pour_pivot_up_m"]), float(self.params["pour_accept_m"])
         mirror = 1.0 if pour_side == "left" else -1.0
-        still = {"hold_other_hand": True}  # from the cup's placement on, each hand keeps the other where it is
+        still = {"hold_other_hand": True, "obstacles": True}  # from the cup's placement on, each hand keeps the other
         refused: list[str] = []
         for k, (forward, left, height) in enumerate(self.params["pour_spots"]):
             spot = np.append(self._in_base(float(forward), mirror * float(left)), float(height))
@@ -682,7 +686,7 @@ class ExecutorActor(Actor):
             try:
                 tool = bottle_placement(spot, self._shoulder(pour_side), *bottle_grasp, source, target, side, tilt,
                                         clearance, pivot_up)
-                plan = await self._plan(pour_side, "reach", tool, clock)
+                plan = await self._plan(pour_side, "reach", tool, clock, obstacles=True)
                 await self._move(plan, f"pour-bottle-{a.from_item}-{k}", clock)
                 # the cup under the top of the bottle where the hand has it now
                 bottle = self._held(a.from_item, pour_side)

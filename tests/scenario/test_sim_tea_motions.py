@@ -40,7 +40,7 @@ START = (-0.05, 0.0, 0.0)  # as in deploy/systems/tea.toml
 LEGS = frozenset((*talos.LEG_JOINTS["left"], *talos.LEG_JOINTS["right"]))
 DEFAULTS = IkActor.DEFAULT_PARAMS
 EXECUTOR = ExecutorActor.DEFAULT_PARAMS
-STANDOFF_M, PREGRASP_M, LIFT_M = EXECUTOR["grasp_standoff_m"], EXECUTOR["pregrasp_m"], EXECUTOR["lift_m"]
+STANDOFFS_M, PREGRASP_M, LIFT_M = EXECUTOR["grasp_standoff_m"], EXECUTOR["pregrasp_m"], EXECUTOR["lift_m"]
 POUR = {"tilt": EXECUTOR["pour_tilt_rad"], "clearance": EXECUTOR["pour_clearance_m"], "pivot_up": EXECUTOR["pour_pivot_up_m"]}
 SPOTS = EXECUTOR["pour_spots"]
 UP = np.array([0.0, 0.0, 1.0])
@@ -74,17 +74,19 @@ class Robot:
         tool = self.tool(side)
         return tool[:3, 3] + tool[:3, :3] @ offset
 
-    def plan(self, side: str, kind: str, target: np.ndarray, **over: object) -> MotionPlan:
+    def plan(self, side: str, kind: str, target: np.ndarray, table: bool = False, **over: object) -> MotionPlan:
+        """As the IK actor plans (its defaults); the table is an obstacle in the pour, as the executor has it."""
         items = tuple(HeldItem(s, ITEMS[n].radius_m, ITEMS[n].half_height_m, pin.SE3(rot, off), n)
                       for n, (s, off, rot) in self.grasps.items())
         extra = {k: over.pop(k) for k in ("tilt_axis", "tilt_rad", "lift_m") if k in over}
         params = IkParams(n_collision=DEFAULTS["n_collision"], n_traj=DEFAULTS["n_traj"], com_mode=DEFAULTS["com_mode"],
                           upright_base=DEFAULTS["upright_base"], max_base_shift_m=DEFAULTS["max_base_shift_m"],
                           **over)  # type: ignore[arg-type]
-        problem = motion_problem(kind, side, pin.SE3(target), self.q(), items, (TABLE,), **extra)  # type: ignore[arg-type]
+        problem = motion_problem(kind, side, pin.SE3(target), self.q(), items, (TABLE,) if table else (),
+                                 **extra)  # type: ignore[arg-type]
         return plan_motion(problem, params, 0.3 if self.grasps else 0.5)
 
-    def plan_holding(self, side: str, kinds: tuple[str, ...], target: np.ndarray) -> MotionPlan:
+    def plan_holding(self, side: str, kinds: tuple[str, ...], target: np.ndarray, table: bool = False) -> MotionPlan:
         """As the executor: while the other hand holds an item, first keep that hand where it is,
         then the torso nearly still, then free; each way with the motion kinds in order."""
         ways: list[dict[str, object]] = [{}]
@@ -93,7 +95,7 @@ class Robot:
         plan = None
         for way in ways:
             for kind in kinds:
-                plan = self.plan(side, kind, target, **way)
+                plan = self.plan(side, kind, target, table, **way)
                 if plan.feasible:
                     return plan
         assert plan is not None
@@ -110,7 +112,7 @@ class Robot:
         """Pre-grasp, straight in, close, settle-lift 2 cm; returns the hand's miss [m]."""
         centre = np.array(self.world.truth().objects[item].position)
         grasp = side_grasp(centre, ITEMS[item], side, self.walker.base_pose()[0][:2])
-        grasp = translated(grasp, grasp[:3, 2] * STANDOFF_M)
+        grasp = translated(grasp, grasp[:3, 2] * STANDOFFS_M[item])
         pre = translated(grasp, grasp[:3, 2] * PREGRASP_M)
         self.move(self.plan_holding(side, ("approach", "reach"), pre))
         self.move(self.plan_holding(side, ("approach", "reach"), grasp))
@@ -146,7 +148,7 @@ def test_both_hands_pick_and_the_bottle_is_poured_into_the_cup(seed: int) -> Non
         spot = np.append(robot.in_base(forward, left), height)
         tool = bottle_placement(spot, robot.in_base(0.0, 0.2), b_off, b_rot, bottle, cup, np.array([0.0, 1.0]),
                                 POUR["tilt"], POUR["clearance"], POUR["pivot_up"])
-        plan = robot.plan_holding("left", ("reach",), tool)
+        plan = robot.plan_holding("left", ("reach",), tool, table=True)
         if not plan.feasible:
             refused.append(plan.message)
             continue
@@ -154,14 +156,15 @@ def test_both_hands_pick_and_the_bottle_is_poured_into_the_cup(seed: int) -> Non
         centre = robot.held("plastic_bottle")
         top, _, _ = tilted_top(robot.tool("left"), centre, bottle, spot - centre, POUR["tilt"], POUR["pivot_up"])
         plan = robot.plan("right", "reach", upright_hold_tool(cup_spot(top, cup, POUR["clearance"]),
-                                                              robot.in_base(0.0, -0.2), c_off, c_rot), hold_other_hand=True)
+                                                              robot.in_base(0.0, -0.2), c_off, c_rot), table=True,
+                          hold_other_hand=True)
         if not plan.feasible:
             refused.append(plan.message)
             continue
         robot.move(plan)
         upright, centre = robot.tool("left"), robot.held("plastic_bottle")
         _, pivot, axis = tilted_top(upright, centre, bottle, robot.held("cup") - centre, POUR["tilt"], POUR["pivot_up"])
-        plan = robot.plan("left", "pour", translated(upright, pivot - upright[:3, 3]), tilt_axis=axis,
+        plan = robot.plan("left", "pour", translated(upright, pivot - upright[:3, 3]), table=True, tilt_axis=axis,
                           tilt_rad=POUR["tilt"], lift_m=0.0, hold_other_hand=True,
                           accept_position_m=EXECUTOR["pour_accept_m"], accept_rotation_rad=EXECUTOR["pour_accept_rad"])
         if not plan.feasible:
