@@ -5,7 +5,7 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   := .venv
 STAMP  := $(VENV)/.hyoka-installed
 
-.PHONY: setup demo test unit integration bench lint clean
+.PHONY: setup demo test unit integration e2e bench lint clean
 
 $(STAMP): pyproject.toml
 	@if ! ldconfig -p 2>/dev/null | grep -q 'libusb-1.0.so.0'; then \
@@ -31,6 +31,9 @@ unit: $(STAMP)
 
 integration: $(STAMP)
 	$(VENV)/bin/python -m pytest -q tests/integration
+
+e2e: $(STAMP)
+	HYOKA_TEA_E2E=1 $(VENV)/bin/python -m pytest -q tests/integration/test_tea_task.py -s
 
 bench: $(STAMP)
 	$(VENV)/bin/python bench/bus.py

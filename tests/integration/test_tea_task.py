@@ -61,16 +61,10 @@ TASK_TIMEOUT_S = 150.0
 pytestmark = [pytest.mark.slow]
 completes = pytest.mark.skipif(
     not os.environ.get("HYOKA_TEA_E2E"),
-    reason="the tea task does not complete reliably yet (docs/executor.md, 'State'): grasps land 1-3 cm off "
-           "under the walking controller's balancing and held items slip in the pour; run with HYOKA_TEA_E2E=1",
+    reason="the tea task completes, but not in every run yet (docs/executor.md, 'State': a dropped item, a "
+           "refused grasp); `make e2e` runs these (HYOKA_TEA_E2E=1)",
 )
 """The tests that need the whole task to complete; the bad-goal test runs always."""
-opt_in = pytest.mark.skipif(
-    not os.environ.get("HYOKA_TEA_E2E"),
-    reason="needs the cup's grasp and pick before the bottle's reach, which fail in some runs (docs/executor.md, "
-           "'State'); run with HYOKA_TEA_E2E=1",
-)
-
 
 async def disturb(router: Bus, kind: str, **args: object) -> DisturbanceAck:
     """A disturbance through the sim's bus service, as a person causes it."""
@@ -264,11 +258,11 @@ async def test_bottle_slid_during_reach_is_followed_without_replanning(router: B
     replans = [s.replan_cause for s in history if s.replan_cause and s.replan_cause != "new goal"]
     assert not replans, replans
     assert equivalent_to_fig_6_22(carried_out(executed, reports)), executed
-    grasp = next(r for r in reports if r.name == "reach_grasp" and r.state == "succeeded")
+    grasp = next(r for r in reports if r.name == "reach_grasp" and r.state == "succeeded" and "plastic_bottle" in r.detail)
     assert "after 0 re-plans" not in grasp.detail, f"the executor did not follow the slid bottle: {grasp.detail}"
 
 
-@opt_in
+@completes
 async def test_bottle_lifted_during_reach_stops_the_arm_waits_and_completes_once_it_is_back(
         router: Bus, actors: ActorProcesses) -> None:
     """Thesis Fig. 6.25 / 6.23: a person lifts the bottle 12 cm (at 0.1 m/s) while the left arm
