@@ -4,7 +4,7 @@ keep clear of the body, the other arm and the other hand's item, as the robot's 
 A held item is a cylinder fixed in its arm's tool frame (measured at the grasp). It moves with the
 wrist joint, so each near pair gives a velocity damper with two moving points: d' = n . (v_p2 - v_p1)
 (coal's normal points from the item to the other body). The holding hand's own wrist and gripper
-(and the forearm link just behind them) touch the item by construction and are not checked.
+and its forearm touch or nearly touch the item by construction and are not checked.
 
 Static obstacles (a table top) are kept off the held items too, except those an item already
 touches at the start (it rests on the table at the grasp; lifting it off is the motion).
@@ -24,8 +24,10 @@ from domain.ik.environment import BoxObstacle
 from domain.ik.errors import IkInputError
 from domain.ik.ik_model import ARMS, IkModel, tool_frame
 
-OWN_ARM_JOINTS: tuple[str, ...] = ("arm_{arm}_6_joint", "arm_{arm}_7_joint")
-"""Joints of the holding arm whose bodies the held item is not checked against (they hold it)."""
+OWN_ARM_JOINTS: tuple[str, ...] = ("arm_{arm}_5_joint", "arm_{arm}_6_joint", "arm_{arm}_7_joint")
+"""Joints of the holding arm whose bodies the held item is not checked against: the hand and the
+forearm behind it (a bottle held low reaches up past the wrist; its damper against the forearm
+refused the lift of a grasped bottle)."""
 
 
 @dataclass(frozen=True)
