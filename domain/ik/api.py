@@ -302,27 +302,26 @@ def _solve_one(
 _RETRIABLE = (Infeasibility.BALANCE, Infeasibility.UNREACHABLE, Infeasibility.TARGET_IN_COLLISION)
 
 
-def _environment(s: WholeBodySolver, obstacles: object) -> Environment | None:
-    if obstacles is None or obstacles == ():
-        return None
+def _sequence_of(value: object, kind: type, field: str) -> tuple:
+    """`value` as a tuple of `kind` (None and () give ()); else an invalid-input answer naming `field`."""
+    if value is None or value == ():
+        return ()
     try:
-        items = tuple(obstacles)  # type: ignore[arg-type]
+        items = tuple(value)  # type: ignore[call-overload]
     except TypeError:
-        raise _Answer(Infeasibility.INVALID_INPUT, "obstacles must be a sequence of BoxObstacle") from None
-    if not all(isinstance(o, BoxObstacle) for o in items):
-        raise _Answer(Infeasibility.INVALID_INPUT, "obstacles must be a sequence of BoxObstacle")
+        items = None
+    if items is None or not all(isinstance(v, kind) for v in items):
+        raise _Answer(Infeasibility.INVALID_INPUT, f"{field} must be a sequence of {kind.__name__}")
+    return items
+
+
+def _environment(s: WholeBodySolver, obstacles: object) -> Environment | None:
+    items = _sequence_of(obstacles, BoxObstacle, "obstacles")
     return Environment(items, s.ik.collision, _radii(s)) if items else None
 
 
 def _held_items(s: WholeBodySolver, held: object, env: Environment | None) -> HeldItems | None:
-    if held is None or held == ():
-        return None
-    try:
-        items = tuple(held)  # type: ignore[arg-type]
-    except TypeError:
-        raise _Answer(Infeasibility.INVALID_INPUT, "held must be a sequence of HeldItem") from None
-    if not all(isinstance(h, HeldItem) for h in items):
-        raise _Answer(Infeasibility.INVALID_INPUT, "held must be a sequence of HeldItem")
+    items = _sequence_of(held, HeldItem, "held")
     try:
         return HeldItems(items, s.ik, _radii(s), env.obstacles if env else ()) if items else None
     except IkInputError as err:
