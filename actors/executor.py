@@ -110,7 +110,7 @@ class ExecutorActor(Actor):
         "pregrasp_m": 0.10,
         "corrections": 2,
         "correct_below_m": 0.015,
-        "grasp_standoff_m": {"plastic_bottle": 0.012, "cup": 0.006},
+        "grasp_standoff_m": {"plastic_bottle": 0.012, "cup": 0.012},
         "grasp_corrections": 1,
         "empty_closure": 0.8,
         "grasp_correct_below_m": 0.015,
