@@ -56,6 +56,7 @@ from domain.execution import (
     target_moved,
     translated,
 )
+from domain.execution.heading import heading_axes, in_heading
 from domain.execution.pouring import bottle_placement, cup_spot, tilted_top, upright_hold_tool
 from domain.grounding.world import tea_world
 from domain.ik import frame_pose, load_ik_model
@@ -650,10 +651,7 @@ class ExecutorActor(Actor):
         """A point [m] (x, y) given in the robot's heading from its base (odometry)."""
         if self.base is None:
             raise ActionFailed("no odometry yet")
-        heading = Rotation.from_quat(self.base.pose.orientation).as_matrix()[:2, 0]
-        heading = heading / np.linalg.norm(heading)
-        left = np.array([-heading[1], heading[0]])
-        return np.asarray(self.base.pose.position[:2], dtype=float) + forward_m * heading + left_m * left
+        return in_heading(self.base.pose.position, self.base.pose.orientation, forward_m, left_m)
 
     def _shoulder(self, side: str) -> np.ndarray:
         """Where a hand's shoulder stands (x, y) [m]: a held item is turned to be held from there."""
@@ -682,7 +680,7 @@ class ExecutorActor(Actor):
         refused: list[str] = []
         for k, (forward, left, height) in enumerate(self.params["pour_spots"]):
             spot = np.append(self._in_base(float(forward), mirror * float(left)), float(height))
-            side = self._in_base(0.0, mirror) - self._in_base(0.0, 0.0)  # the bottle on its hand's side
+            side = mirror * heading_axes(self.base.pose.orientation)[1]  # the bottle on its hand's side
             try:
                 tool = bottle_placement(spot, self._shoulder(pour_side), *bottle_grasp, source, target, side, tilt,
                                         clearance, pivot_up)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
 
 from domain.errors import InvalidValue
 from domain.execution import (
@@ -29,6 +30,7 @@ from domain.execution import (
     upright_hold_tool,
 )
 from domain.execution.errors import ExecutionError
+from domain.execution.heading import heading_axes, in_heading
 
 ITEM_NAMES = frozenset({"plastic_bottle", "cup"})
 SUPPORTS = frozenset({"table"})
@@ -217,3 +219,19 @@ def test_a_grasp_seen_from_the_hand_puts_the_item_back_where_it_was(x: float, y:
     # the nominal side grasp holds the item the same way wherever it stood
     nominal_offset, _ = nominal_hold(ITEMS["cup"], side)
     assert np.allclose(nominal_offset, offset, atol=1e-9)
+
+
+@given(yaw=st.floats(-3.1, 3.1), forward=st.floats(-1.0, 1.0), left=st.floats(-1.0, 1.0))
+def test_points_in_the_robots_heading_turn_with_its_yaw(yaw: float, forward: float, left: float) -> None:
+    quat = Rotation.from_euler("z", yaw).as_quat()
+    ahead, to_left = heading_axes(quat)
+    assert np.allclose(ahead, [math.cos(yaw), math.sin(yaw)]) and np.allclose(to_left, [-math.sin(yaw), math.cos(yaw)])
+    point = in_heading(np.array([0.3, -0.2, 1.0]), quat, forward, left)
+    assert np.allclose(point, np.array([0.3, -0.2]) + forward * ahead + left * to_left)
+
+
+def test_a_heading_needs_a_real_orientation() -> None:
+    with pytest.raises(ExecutionError, match="quaternion"):
+        heading_axes(np.array([0.0, 0.0, 0.0, 0.0]))
+    with pytest.raises(ExecutionError, match="no heading"):
+        heading_axes(np.array([0.0, np.sin(np.pi / 4), 0.0, np.cos(np.pi / 4)]))  # pitched 90 deg
