@@ -15,9 +15,11 @@ more than `replan_threshold_m` (local feedback, thesis 6.6.1; `domain.execution.
 exec/stop stops at once: the running action is cancelled, rpc/robot/stop is sent and the arm and
 torso joints are held where they are; the executor reports "stopped".
 
-At start it points the head at the table and asks the tracker to follow every item of
-`track` (the first view near the given point is the item: prior knowledge, like the grounding's
-table). The pure parts are `domain.execution`.
+A reach at a support first walks the robot to the support's stand location unless it stands there
+(footstep planner + walking controller, `actors.stand_walk`). Once it stands there it points the
+head at the table and asks the tracker to follow every item of `track` (the first view near the
+given point is the item: prior knowledge, like the grounding's table). The pure parts are
+`domain.execution`.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from scipy.spatial.transform import Rotation
 
 from actors.base import Actor
 from actors.runner import main_for
+from actors.stand_walk import StandWalk, StandWalkParams, WalkFailed
 from bus import keys as K
 from bus.errors import BusError
 from bus.session import wall_stamp
@@ -58,6 +61,7 @@ from domain.execution import (
 )
 from domain.execution.heading import heading_axes, in_heading
 from domain.execution.pouring import bottle_placement, cup_spot, tilted_top, upright_hold_tool
+from domain.execution.stand import arrived, stand_pose
 from domain.grounding.world import tea_world
 from domain.ik import frame_pose, load_ik_model
 from domain.messages import (
@@ -77,9 +81,10 @@ from domain.messages import (
     StopCommand,
     SymbolState,
     TrackRequest,
+    WalkPhase,
 )
 from domain.robot import talos
-from domain.robot.kinematics import configuration
+from domain.robot.kinematics import configuration, planar_soles
 from domain.robot.model import load_talos
 
 IK_PLAN = K.RPC.format(service="ik/plan")
@@ -133,6 +138,7 @@ class ExecutorActor(Actor):
         "tracked_within_s": 1.5,
         "fresh_s": 1.0,
         "ik_timeout_s": 15.0,
+        "walk": {},
     }
 
     async def setup(self) -> None:
@@ -160,6 +166,10 @@ class ExecutorActor(Actor):
         self.subscribe(K.EXEC_STOP, StopCommand, self._on_stop)
         self.symbols: dict[str, bool] = {}
         self.subscribe(K.SYMBOL_STATE, SymbolState, self._on_symbols, latest_only=True)
+        self.walk_params = StandWalkParams(**dict(self.params["walk"]))
+        self.stand = StandWalk(self.request, self._planar_base, lambda: planar_soles(self.robot, self._q()),
+                                self.log.info)
+        self.subscribe(K.WALK_PHASE, WalkPhase, self.stand.on_phase)
         self.spawn(self._start_perception(), name="start-perception")
 
     # -- inputs ------------------------------------------------------------------------------------
@@ -179,12 +189,15 @@ class ExecutorActor(Actor):
         self.poses[pose.name] = self.last_poses[pose.name] = (time.monotonic(), pose)
 
     async def _start_perception(self) -> None:
-        """Look at the table and start the trackers; retries until the sim and tracker answer.
+        """Once the robot stands at a stand location, look at the table (the head still before the
+        first view) and start the trackers; retries until the sim and tracker answer.
         Items tracked already (a restarted executor: their poses keep coming) are left to their
         tracks, and so are items a hand holds (grounded state): restarted from the table, the track
         of a cup in the hand found nothing, and the bottle's was lost too in a run."""
         pitch, yaw = (float(v) for v in self.params["look"])
         await asyncio.sleep(float(self.params["tracked_within_s"]))  # poses of running tracks arrive meanwhile
+        while not (self._at_a_stand() and self.stand.standing):  # looked at from where the arms work at them
+            await asyncio.sleep(0.2)
         pending = {name: near for name, near in dict(self.params["track"]).items()
                    if self._latest(name) is None and not any(self.symbols.get(f"(grasp {arm} {name})", False)
                                                              for arm in ARM_SIDES)}
@@ -194,10 +207,12 @@ class ExecutorActor(Actor):
         while not looked or pending:
             try:
                 if not looked:
-                    await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
+                    ack = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
                         stamp=wall_stamp(), command_id="look", names=talos.HEAD_JOINTS, times_s=np.array([1.0]),
                         positions=np.array([[pitch, yaw]])), timeout=5.0, expected=CommandAck)
                     looked = True
+                    while self._sim_time() < float(ack.ends_at_s or 0.0):  # the first view with the head still
+                        await asyncio.sleep(0.1)
                 for name, near in list(pending.items()):
                     await self.request(TRACK, TrackRequest(stamp=wall_stamp(), name=name,
                                                            options={"near": [float(v) for v in near]}),
@@ -304,6 +319,21 @@ class ExecutorActor(Actor):
             raise ActionFailed("no robot state yet (joint state and odometry)")
         return configuration(self.robot, self.joints.names, self.joints.position, self.base.pose.position,
                              self.base.pose.orientation)
+
+    def _planar_base(self) -> np.ndarray:
+        """The base's planar pose (x [m], y [m], yaw [rad]) from odometry."""
+        if self.base is None:
+            raise ActionFailed("no odometry yet")
+        ahead, _ = heading_axes(self.base.pose.orientation)
+        return np.array([*self.base.pose.position[:2], math.atan2(ahead[1], ahead[0])])
+
+    def _at_a_stand(self) -> bool:
+        """The robot stands where its arms work at some support (the walk's near_m, near_rad)."""
+        if self.base is None:
+            return False
+        base, p = self._planar_base(), self.walk_params
+        return any(arrived(base, stand_pose(s, base[:2], p.standoff_m), p.near_m, p.near_rad)
+                   for s in self.world.supports.values())
 
     def _tool(self, side: str) -> np.ndarray:
         return np.asarray(frame_pose(self._q(), side).homogeneous)
@@ -553,8 +583,23 @@ class ExecutorActor(Actor):
         if self._closure(side) > 0.1:
             await self._grip(side, False, clock)
 
+    async def _stand_at(self, support: str, clock: PmeClock) -> str:
+        """Walk to the stand location of `support` unless the robot is there; says what was walked."""
+        try:
+            steps, goal = await self.stand.walk_to(self.world.supports[support], self.walk_params,
+                                                   lambda: clock.phase("perception"), lambda: clock.phase("planning"), lambda: clock.phase("execution"))
+        except WalkFailed as exc:
+            raise ActionFailed(str(exc)) from exc
+        if not steps:
+            return ""
+        self.counters["walks"] += 1
+        self.log.info("walked", support=support, steps=steps, goal=np.round(goal, 3).tolist(),
+                      base=np.round(self._planar_base(), 3).tolist())
+        return f"walked {steps} steps to {support}; "
+
     async def _reach_grasp(self, a: ReachGrasp, clock: PmeClock) -> str:
         side, item = ARM_SIDES[a.arm], ITEMS[a.item]
+        walked = await self._stand_at(a.support, clock)
         await self._forget_holds(side, clock)
         feedback = FeedbackParams(float(self.params["replan_threshold_m"]), int(self.params["max_replans"]),
                                   float(self.params["feedback_period_s"]))
@@ -616,7 +661,7 @@ class ExecutorActor(Actor):
         self.holding[a.item] = side
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)
         await self._move(plan, f"settle-{a.item}", clock)
-        return (f"grasped {a.item} with the {side} hand at {np.round(centre, 3).tolist()} (hand {miss * 1e3:.0f} mm "
+        return (f"{walked}grasped {a.item} with the {side} hand at {np.round(centre, 3).tolist()} (hand {miss * 1e3:.0f} mm "
                 f"from the grasp point) after {replans} re-plans")
 
     async def _pick(self, a: Pick, clock: PmeClock) -> str:
@@ -628,13 +673,14 @@ class ExecutorActor(Actor):
 
     async def _reach_put(self, a: ReachPut, clock: PmeClock) -> str:
         side, item = ARM_SIDES[a.arm], ITEMS[a.item]
+        walked = await self._stand_at(a.support, clock)
         centre = self._held(a.item, side)
         support = self.world.supports[a.support]
         goal = self.picked_from.get(a.item, centre).copy()
         goal[2] = support.top_z + item.half_height_m + 0.005
         plan = await self._plan(side, "reach", translated(self._tool(side), goal - centre), clock)
         await self._move(plan, f"put-{a.item}", clock)
-        return f"put {a.item} on {a.support} at {np.round(goal, 3).tolist()}"
+        return f"{walked}put {a.item} on {a.support} at {np.round(goal, 3).tolist()}"
 
     async def _release(self, a: Release, clock: PmeClock) -> str:
         side = ARM_SIDES[a.arm]

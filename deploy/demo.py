@@ -1,8 +1,9 @@
 """`make demo`: start a system under the supervisor, give it a goal, show what each actor did.
 
 `make demo` runs the tea task (deploy/systems/tea.toml: the simulated TALOS at the table, its
-sensors, tracker, grounding, IK, task controller and executor); without --system the system is
-the clock and echo actors. The demo waits until the items are seen, publishes the goal "(poured cup)",
+sensors, tracker, grounding, IK, footstep planner, task controller and executor: the robot walks
+to the table, grasps both items and pours); without --system the system is the clock and echo
+actors. The demo waits for the grounded state, publishes the goal "(poured cup)",
 prints every task status it sees, calls the echo service if there is one, records every action's
 perception/planning/execution times from exec/status into a timeline (JSON and PNG under
 out/demo/), and prints the supervisor's table of actors with their counters before stopping.
@@ -67,7 +68,7 @@ async def demo(system_path: str | None, goal_text: str, seconds: float, log_dir:
             print(f"== system {system.name!r}: starting {[a.name for a in system.actors]}", flush=True)
             await wait_until_all_alive(bus, 180.0)
             if any(a.module == "actors.grounding" for a in system.actors):
-                await _wait_until_items_seen(bus, 90.0)
+                await _wait_until_grounded(bus, 90.0)
             statuses = bus.subscribe(K.TASK_STATUS)
             actions = bus.subscribe(K.EXEC_STATUS, capacity=1024)
             await asyncio.sleep(0.2)
@@ -105,20 +106,16 @@ async def demo(system_path: str | None, goal_text: str, seconds: float, log_dir:
     return 0
 
 
-async def _wait_until_items_seen(bus: Bus, timeout_s: float) -> None:
-    """Until the grounding has sensed every (on item support) atom that holds from the sensors
-    (the camera saw the items), so the task starts from a perceived state."""
+async def _wait_until_grounded(bus: Bus, timeout_s: float) -> None:
+    """Until the grounding publishes the symbolic state, so the task starts from it; prints which
+    atoms hold and which of them the sensors have confirmed (a robot away from the table sees the
+    items only once it has walked there: until then the task's initial state stands)."""
     symbols = bus.subscribe(K.SYMBOL_STATE, latest_only=True)
-    deadline = time.monotonic() + timeout_s
-    while True:
-        state = (await asyncio.wait_for(symbols.get(), max(0.1, deadline - time.monotonic()))).decode(SymbolState)
-        ons = [(a, t) for a, v, t in zip(state.atoms, state.values, state.sensed_time_s, strict=True)
-               if a.startswith("(on ") and v]
-        if ons and all(t == t for _a, t in ons):  # sensed (not NaN)
-            print(f"== the grounding sees {', '.join(a for a, _t in ons)}", flush=True)
-            return
-        if time.monotonic() > deadline:
-            raise TimeoutError(f"the items were not seen on their supports within {timeout_s} s")
+    state = (await asyncio.wait_for(symbols.get(), timeout_s)).decode(SymbolState)
+    held = [(a, t) for a, v, t in zip(state.atoms, state.values, state.sensed_time_s, strict=True) if v]
+    sensed = [a for a, t in held if t == t]  # not NaN
+    print(f"== the grounding holds {', '.join(a for a, _t in held)}; sensed so far: {', '.join(sensed) or 'none'}",
+          flush=True)
 
 
 async def _record_actions(sub, started: float) -> list[ActionTiming]:  # type: ignore[no-untyped-def]

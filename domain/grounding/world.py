@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from domain.errors import InvalidValue
 
 
@@ -23,6 +25,12 @@ class SupportSurface:
             raise InvalidValue(f"SupportSurface {self.name}: values must be finite")
         if min(self.half_extents) <= 0:
             raise InvalidValue(f"SupportSurface {self.name}: half extents must be > 0")
+
+    def distance_m(self, xy: tuple[float, float] | np.ndarray) -> float:
+        """Horizontal distance [m] from a point (x, y) [m] to the top's outline (0 over the top)."""
+        dx = max(abs(float(xy[0]) - self.center[0]) - self.half_extents[0], 0.0)
+        dy = max(abs(float(xy[1]) - self.center[1]) - self.half_extents[1], 0.0)
+        return math.hypot(dx, dy)
 
     def box(self, thickness_m: float = 0.04) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """The top as a box `thickness_m` [m] thick: its centre and half extents [m] (an IK obstacle)."""

@@ -39,10 +39,23 @@ def hand_positions(robot: RobotModel, q: np.ndarray) -> dict[str, np.ndarray]:
     return {side: position for side, (position, _rotation) in hand_poses(robot, q).items()}
 
 
+def frame_poses(robot: RobotModel, q: np.ndarray, frames: dict[str, str]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Positions [m] and rotation matrices (world) of named frames (key → frame name) at q."""
+    data = robot.model.createData()
+    pin.framesForwardKinematics(robot.model, data, q)
+    poses = {key: data.oMf[robot.frame_id(frame)] for key, frame in frames.items()}
+    return {key: (pose.translation.copy(), pose.rotation.copy()) for key, pose in poses.items()}
+
+
 def hand_poses(robot: RobotModel, q: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Positions [m] and rotation matrices (world) of both hands' gripper base frames, keyed
     "left" and "right"."""
-    data = robot.model.createData()
-    pin.framesForwardKinematics(robot.model, data, q)
-    poses = {side: data.oMf[robot.frame_id(frame)] for side, frame in talos.HAND_FRAMES.items()}
-    return {side: (pose.translation.copy(), pose.rotation.copy()) for side, pose in poses.items()}
+    return frame_poses(robot, q, talos.HAND_FRAMES)
+
+
+def planar_soles(robot: RobotModel, q: np.ndarray) -> tuple[dict[str, np.ndarray], float]:
+    """Both soles as planar poses (x [m], y [m], yaw [rad]) in the world, keyed "left" and "right",
+    and their mean height [m] (a footstep plan's start)."""
+    poses = frame_poses(robot, q, talos.SOLE_FRAMES)
+    planar = {side: np.array([p[0], p[1], float(np.arctan2(r[1, 0], r[0, 0]))]) for side, (p, r) in poses.items()}
+    return planar, float(np.mean([p[2] for p, _ in poses.values()]))

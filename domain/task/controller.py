@@ -286,7 +286,7 @@ class TaskControllerLogic:
     def _next_action(self, now: float) -> list[Command]:
         if self._goal_holds():
             self.phase = Phase.SUCCEEDED
-            return [Report(self.goal_id, Phase.SUCCEEDED, f"goal reached after {len(self.history)} action(s)")]
+            return [Report(self.goal_id, Phase.SUCCEEDED, f"goal reached after {sum(h.startswith('done ') for h in self.history)} action(s)")]
         if self.index >= len(self.plan):
             return self._replan("plan finished but the goal does not hold")
         action = self.plan[self.index]

@@ -5,8 +5,10 @@ pour), no action may fail, and the cup must be held above the table at the end (
 read by the test only; masses are not on the bus, so the water is seen only through the
 grounding's (poured cup)).
 
-The system is the one of deploy/systems/tea.toml (without the footstep planner: no walking here).
-Disturbances come through the bus (rpc/sim/disturb), as a person would cause them: the bottle slid
+The system is the one of deploy/systems/tea.toml. Undisturbed, the robot starts 1 m back and the
+executor walks it to the table (footstep planner + walking controller) inside the first
+reach_grasp; the disturbance tests start at the table (no footstep planner). Disturbances come
+through the bus (rpc/sim/disturb), as a person would cause them: the bottle slid
 10 cm while the arm reaches for it (followed without replanning, thesis Fig. 6.24), the bottle
 lifted off the table during reach_grasp and put back later (on-condition violated, arm stopped,
 replanning, waiting without a plan, completion, Fig. 6.25), bad goals (clear errors, nothing
@@ -95,9 +97,17 @@ async def person_puts_back(router: Bus, item: str, height_m: float, period_s: fl
     await disturb(router, "slide", object=item, dx=0.0, dy=0.0)
 
 
-def tea_system() -> dict[str, dict]:
-    system = tomllib.loads((REPO / "deploy" / "systems" / "tea.toml").read_text())
-    return {a["name"]: a for a in system["actor"]}
+AT_TABLE = [-0.05, 0.0, 0.0]
+"""The stand location of the table (x, y, yaw): the disturbance tests start there, without a walk."""
+
+
+def tea_system(at_table: bool = True) -> dict[str, dict]:
+    """deploy/systems/tea.toml's actors by name; `at_table`: the robot put at the table's stand
+    location (else where tea.toml puts it, 1 m back, to walk there)."""
+    system = {a["name"]: a for a in tomllib.loads((REPO / "deploy" / "systems" / "tea.toml").read_text())["actor"]}
+    if at_table:
+        system["sim"].setdefault("params", {})["robot_start"] = AT_TABLE
+    return system
 
 
 def equivalent_to_fig_6_22(executed: list[str]) -> bool:
@@ -129,20 +139,24 @@ def carried_out(executed: list[str], reports: list[ActionStatus]) -> list[str]:
 TEA_ACTORS = ("sim", "sensors", "tracker", "grounding", "ik", "controller", "executor")
 
 
-async def start_tea(router: Bus, actors: ActorProcesses) -> None:
-    system = tea_system()
-    for name in TEA_ACTORS:
+async def start_tea(router: Bus, actors: ActorProcesses, walk: bool = False) -> None:
+    """The tea system's actors; `walk`: from tea.toml's start, 1 m back, with the footstep planner."""
+    system = tea_system(at_table=not walk)
+    names = (*TEA_ACTORS, "footstep") if walk else TEA_ACTORS
+    for name in names:
         actor = system[name]
         actors.start(actor["module"], name, json.dumps(actor.get("params", {})))
-    for name in TEA_ACTORS:
+    for name in names:
         await wait_alive(router, name, timeout=90)
 
 
 def supervised_tea_system(endpoint: str) -> str:
-    """deploy/systems/tea.toml on the test's endpoint, without the footstep planner, restarting
-    quickly."""
+    """deploy/systems/tea.toml on the test's endpoint, the robot at the table, without the footstep
+    planner, restarting quickly."""
     text = (REPO / "deploy" / "systems" / "tea.toml").read_text()
     text = text.replace('listen = ["tcp/127.0.0.1:7447"]', f'listen = ["{endpoint}"]')
+    assert "robot_start = [-1.0, 0.0, 0.0]" in text, "tea.toml's robot start changed: update this test"
+    text = text.replace("robot_start = [-1.0, 0.0, 0.0]", f"robot_start = {AT_TABLE}")
     blocks = text.split("[[actor]]")
     kept = [b for b in blocks[1:] if 'name = "footstep"' not in b]
     head = blocks[0].replace("[bus]", "[restart]\ninitial_s = 0.2\n\n[bus]")
@@ -212,13 +226,12 @@ def timeline(reports: list[ActionStatus]) -> list[dict]:
 
 
 @completes
-async def test_tea_task_pours_water_into_the_cup_with_the_thesis_plan(router: Bus, actors: ActorProcesses) -> None:
+async def test_tea_task_walks_to_the_table_and_pours_with_the_thesis_plan(router: Bus, actors: ActorProcesses) -> None:
     subs = {k: router.subscribe(key, capacity=1024) for k, key in
             (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
-    symbols = router.subscribe("symbol/state", latest_only=True)
     truths = router.subscribe("sim/truth/world", latest_only=True)
-    await start_tea(router, actors)
-    await wait_tracked(symbols)
+    await start_tea(router, actors, walk=True)  # 1 m back: the items are tracked once the robot stands at the table
+    start = (await truths.get()).decode(SimTruth).base.position
     started = time.monotonic()
     final, executed, reports, history = await run_task(router, subs["status"], subs["command"], subs["action"])
     print(json.dumps({"total_s": round(time.monotonic() - started, 1), "actions": timeline(reports)}, indent=1))
@@ -229,6 +242,10 @@ async def test_tea_task_pours_water_into_the_cup_with_the_thesis_plan(router: Bu
     assert sum(r.state == "failed" for r in reports) <= 2, timeline(reports)
     truth = (await truths.get()).decode(SimTruth)
     assert truth.objects["cup"].position[2] > 0.7, "the cup is not held above the table at the end"
+    first = next(r for r in reports if r.state == "succeeded")
+    assert first.name == "reach_grasp" and first.detail.startswith("walked"), first.detail
+    walked = np.asarray(truth.base.position[:2]) - np.asarray(start[:2])
+    assert abs(walked[0] - (AT_TABLE[0] - start[0])) < 0.1 and abs(walked[1]) < 0.1, f"walked {walked} from {start}"
 
 
 @completes

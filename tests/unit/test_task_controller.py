@@ -107,6 +107,8 @@ def test_undisturbed_tea_task_reaches_the_goal_with_the_plan_in_order(tea, plann
     assert [d.split()[0] for d in world.dispatched] == ["(reach_grasp", "(pick", "(reach_grasp", "(pick", "(pour"]
     assert world.stops == 0
     assert sum(isinstance(c, RequestPlan) for c in world.log) == 1
+    final = [c for c in world.log if isinstance(c, Report)][-1]
+    assert final.detail == "goal reached after 5 action(s)", final.detail
 
 
 def test_bottle_lifted_during_reach_grasp_stops_waits_and_resumes(tea, planner) -> None:  # type: ignore[no-untyped-def]

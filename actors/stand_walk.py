@@ -1,0 +1,144 @@
+"""The executor's walk to a stand location: the footstep planner's plan (rpc/footstep/plan) from
+the soles' poses to the stand pose of a support (`domain.execution.stand`), walked by the walking
+controller (rpc/robot/walk) until it reports standing (robot/walk/phase).
+
+A stop (rpc/robot/stop, sent by the executor's stop) ends the walk at the next double-support
+breakpoint; the walk then ends without arriving and the caller's task is cancelled.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import math
+from collections.abc import Awaitable, Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from bus import keys as K
+from bus.session import wall_stamp
+from domain.execution.stand import arrived, stand_pose
+from domain.footstep.successors import SuccessorSet
+from domain.grounding.world import SupportSurface
+from domain.messages import CommandAck, FootstepPlan, FootstepPlanRequest, WalkCommand, WalkPhase
+
+FOOTSTEP_PLAN = K.RPC.format(service="footstep/plan")
+MAP_NOT_READY = ("no map yet", "outside the map", "not on the cloud")
+"""Refusals of the footstep planner that a fuller map may lift."""
+
+
+class WalkFailed(Exception):
+    """No walk to the stand location: no footstep plan, a refused walk, or not arrived."""
+
+
+@dataclass(frozen=True)
+class StandWalkParams:
+    """standoff_m [m]: from the support's edge to the stand pose; near_m [m], near_rad [rad]: a
+    robot this near the stand pose does not walk (the base sways a few cm as the arms move);
+    arrive_m [m], arrive_rad [rad]: how near a walk must end; attempts: walks tried (each re-planned from where
+    the robot stands); plan_budget_s [s]: the footstep planner's time; walk_timeout_s [s]: the
+    longest a walk may take; max_stride_m [m], max_turn_rad [rad]: the footstep planner's
+    successors are cut to strides and turns the walking controller takes in its stride (its
+    straight pattern puts footsteps 0.2 m apart; 0.3 m strides made it fall); map_wait_s [s]: how long a plan refused for want of map (the
+    rolling laser's sweep still filling it) is asked again."""
+
+    standoff_m: float = 0.47
+    near_m: float = 0.15
+    near_rad: float = 0.3
+    arrive_m: float = 0.06
+    arrive_rad: float = 0.1
+    attempts: int = 3
+    plan_budget_s: float = 2.0
+    walk_timeout_s: float = 60.0
+    map_wait_s: float = 15.0
+    max_stride_m: float = 0.2
+    max_turn_rad: float = 0.15
+
+    def successors(self) -> list[list[float]]:
+        """The default TALOS successor offsets (x, y, theta) within the stride and turn limits."""
+        offsets = SuccessorSet.talos_default().offsets
+        keep = (np.abs(offsets[:, 0]) <= self.max_stride_m + 1e-9) & (np.abs(offsets[:, 2]) <= self.max_turn_rad + 1e-9)
+        return offsets[keep].tolist()
+
+
+class StandWalk:
+    """Walks the robot to the stand pose of a support. `request` is the actor's bus request,
+    `base_pose` gives the planar base pose (x, y, yaw) from odometry, `soles` the planar sole
+    poses keyed left/right and their height [m] (where the map does not cover the feet: the
+    laser does not see under the robot); `on_phase` must be fed every WalkPhase."""
+
+    def __init__(self, request: Callable[..., Awaitable[object]], base_pose: Callable[[], np.ndarray],
+                 soles: Callable[[], tuple[dict[str, np.ndarray], float]], log: Callable[..., object]) -> None:
+        self._request, self._base_pose, self._soles, self._log = request, base_pose, soles, log
+        self._standing = asyncio.Event()
+        self._standing.set()
+
+    @property
+    def standing(self) -> bool:
+        """No walk is under way."""
+        return self._standing.is_set()
+
+    def on_phase(self, phase: WalkPhase) -> None:
+        if phase.phase == "standing":
+            self._standing.set()
+        else:
+            self._standing.clear()
+
+    def goal(self, support: SupportSurface, p: StandWalkParams) -> np.ndarray:
+        """The stand pose (x, y, yaw) for `support` seen from where the robot is."""
+        return stand_pose(support, self._base_pose()[:2], p.standoff_m)
+
+    async def _plan(self, goal: np.ndarray, p: StandWalkParams, perception: Callable[[], object],
+                    planning: Callable[[], object]) -> FootstepPlan:
+        """The footstep plan to `goal`; asked again while the map does not cover the way yet."""
+        deadline = asyncio.get_running_loop().time() + p.map_wait_s
+        while True:
+            soles, sole_z = self._soles()
+            with planning():  # type: ignore[attr-defined]
+                plan = await self._request(FOOTSTEP_PLAN, FootstepPlanRequest(
+                    stamp=wall_stamp(), start_left=soles["left"], start_right=soles["right"], goal=goal,
+                    time_budget_s=p.plan_budget_s, params={"start_z": sole_z, "successors": p.successors()}), timeout=p.plan_budget_s + 10.0,
+                    expected=FootstepPlan)
+            self._log("footstep_plan", status=plan.status, reason=plan.reason, steps=len(plan.steps),  # type: ignore[attr-defined]
+                      left=np.round(soles["left"], 3).tolist(), right=np.round(soles["right"], 3).tolist(),
+                      goal=np.round(goal, 3).tolist())
+            unmapped = plan.status == "no_plan" and any(w in plan.reason for w in MAP_NOT_READY)
+            if not unmapped or asyncio.get_running_loop().time() > deadline:
+                return plan  # type: ignore[return-value]
+            with perception():  # type: ignore[attr-defined]
+                await asyncio.sleep(0.5)
+
+    async def walk_to(self, support: SupportSurface, p: StandWalkParams, perception: Callable[[], object],
+                      planning: Callable[[], object], execution: Callable[[], object]) -> tuple[int, np.ndarray]:
+        """Walk until the base is at the stand pose; returns the steps walked and the goal pose.
+        `perception` / `planning` / `execution` give context managers timing the phases (PmeClock)."""
+        goal = self.goal(support, p)
+        steps = 0
+        if arrived(self._base_pose(), goal, p.near_m, p.near_rad):
+            return steps, goal
+        for _attempt in range(p.attempts):
+            if steps and arrived(self._base_pose(), goal, p.arrive_m, p.arrive_rad):
+                return steps, goal
+            plan = await self._plan(goal, p, perception, planning)
+            if plan.status != "reached" or not plan.steps:
+                raise WalkFailed(f"no footstep plan to the stand pose {np.round(goal, 3).tolist()} of {support.name}: "
+                                 f"{plan.status} ({plan.reason})")
+            with execution():  # type: ignore[attr-defined]
+                self._standing.clear()
+                ack = await self._request(K.ROBOT_WALK, WalkCommand(stamp=wall_stamp(), command_id=f"walk-{support.name}",
+                                                                    steps=plan.steps), timeout=5.0, expected=CommandAck)
+                if not ack.accepted:  # type: ignore[attr-defined]
+                    self._standing.set()
+                    raise WalkFailed(f"the walk was refused: {ack.detail}")  # type: ignore[attr-defined]
+                try:
+                    await asyncio.wait_for(self._standing.wait(), p.walk_timeout_s)
+                except TimeoutError as exc:
+                    raise WalkFailed(f"the walk to {support.name} did not end in {p.walk_timeout_s} s") from exc
+                await asyncio.sleep(0.5)  # the odometry settles with the robot standing
+            steps += len(plan.steps)
+        base = self._base_pose()
+        if not arrived(base, goal, p.arrive_m, p.arrive_rad):
+            miss = float(np.hypot(*(base[:2] - goal[:2])))
+            raise WalkFailed(f"not at the stand pose of {support.name} after {p.attempts} walks: {miss * 1e3:.0f} mm, "
+                             f"{math.degrees(abs(base[2] - goal[2])):.0f} deg off")
+        return steps, goal
