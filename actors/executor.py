@@ -301,6 +301,7 @@ class ExecutorActor(Actor):
         self._report(cmd, "succeeded", clock, detail, progress=1.0)
 
     async def _run(self, action: SymbolicAction, clock: PmeClock, cmd: ActionCommand) -> str:
+        await self._robot_state(clock)
         if isinstance(action, ReachGrasp):
             return await self._reach_grasp(action, clock)
         if isinstance(action, Pick):
@@ -314,6 +315,16 @@ class ExecutorActor(Actor):
         raise ActionFailed(f"no motion for {cmd.name}")
 
     # -- geometric state ---------------------------------------------------------------------------
+    async def _robot_state(self, clock: PmeClock) -> None:
+        """Wait (perception time) for the first joint state and odometry: an action may come just
+        after the executor started."""
+        with clock.phase("perception"):
+            deadline = time.monotonic() + float(self.params["perception_timeout_s"])
+            while self.joints is None or self.base is None:
+                if time.monotonic() > deadline:
+                    raise ActionFailed(f"no robot state (joint state and odometry) within {self.params['perception_timeout_s']} s")
+                await asyncio.sleep(0.05)
+
     def _q(self) -> np.ndarray:
         if self.joints is None or self.base is None:
             raise ActionFailed("no robot state yet (joint state and odometry)")
@@ -711,6 +722,18 @@ class ExecutorActor(Actor):
             raise ActionFailed(f"the {side} hand does not hold {item!r}")
         return self.hold_offsets[item], self.hold_rotations[item]
 
+    async def _plan_tilt(self, pour_side: str, bottle_item: str, cup_centre: np.ndarray, clock: PmeClock) -> ArmMotionPlan:
+        """The IK pour path tilting the held bottle toward `cup_centre` [m] from where the hand has
+        it now (the other hand kept, the table an obstacle); raises ActionFailed when refused."""
+        upright, bottle = self._tool(pour_side), self._held(bottle_item, pour_side)
+        _, pivot, axis = tilted_top(upright, bottle, ITEMS[bottle_item], cup_centre - bottle,
+                                    float(self.params["pour_tilt_rad"]), float(self.params["pour_pivot_up_m"]))
+        return await self._plan_once(pour_side, "pour", translated(upright, pivot - upright[:3, 3]), clock,
+                                     tilt_axis=[float(v) for v in axis], tilt_rad=float(self.params["pour_tilt_rad"]),
+                                     lift_m=0.0, accept_position_m=float(self.params["pour_accept_m"]),
+                                     accept_rotation_rad=float(self.params["pour_accept_rad"]),
+                                     hold_other_hand=True, obstacles=True)
+
     async def _pour(self, a: Pour, clock: PmeClock) -> str:
         """The bottle hand to an upright placement for the first feasible spot of `pour_spots`, the
         cup under where the tilted bottle's top will be, the tilt (each with the other hand kept still), a
@@ -720,7 +743,7 @@ class ExecutorActor(Actor):
         source, target = ITEMS[a.from_item], ITEMS[a.to_item]
         bottle_grasp, cup_grasp = self._hold_of(a.from_item, pour_side), self._hold_of(a.to_item, hold_side)
         tilt, clearance = float(self.params["pour_tilt_rad"]), float(self.params["pour_clearance_m"])
-        pivot_up, accept = float(self.params["pour_pivot_up_m"]), float(self.params["pour_accept_m"])
+        pivot_up = float(self.params["pour_pivot_up_m"])
         mirror = 1.0 if pour_side == "left" else -1.0
         still = {"hold_other_hand": True, "obstacles": True}  # from the cup's placement on, each hand keeps the other
         refused: list[str] = []
@@ -735,16 +758,22 @@ class ExecutorActor(Actor):
                 # the cup under the top of the bottle where the hand has it now
                 bottle = self._held(a.from_item, pour_side)
                 top, _, _ = tilted_top(self._tool(pour_side), bottle, source, spot - bottle, tilt, pivot_up)
-                cup_tool = upright_hold_tool(cup_spot(top, target, clearance), self._shoulder(hold_side), *cup_grasp)
+                cup_centre = cup_spot(top, target, clearance)
+                # the tilt toward where the cup will be, before the cup moves: a spot whose tilt is refused
+                # then costs no cup motion (the bottle moving on to the next spot knocked it out of the
+                # fingers against a cup already under it once)
+                await self._plan_tilt(pour_side, a.from_item, cup_centre, clock)
+                cup_before = self._tool(hold_side)
+                cup_tool = upright_hold_tool(cup_centre, self._shoulder(hold_side), *cup_grasp)
                 plan = await self._plan_once(hold_side, "reach", cup_tool, clock, **still)
                 await self._move(plan, f"pour-cup-{a.to_item}-{k}", clock)
-                upright, bottle = self._tool(pour_side), self._held(a.from_item, pour_side)
-                _, pivot, axis = tilted_top(upright, bottle, source, self._held(a.to_item, hold_side) - bottle, tilt,
-                                            pivot_up)
-                plan = await self._plan_once(pour_side, "pour", translated(upright, pivot - upright[:3, 3]), clock,
-                                             tilt_axis=[float(v) for v in axis], tilt_rad=tilt, lift_m=0.0,
-                                             accept_position_m=accept,
-                                             accept_rotation_rad=float(self.params["pour_accept_rad"]), **still)
+                upright = self._tool(pour_side)
+                try:
+                    plan = await self._plan_tilt(pour_side, a.from_item, self._held(a.to_item, hold_side), clock)
+                except (ActionFailed, DomainError):
+                    back = await self._plan_once(hold_side, "reach", cup_before, clock, **still)  # the cup out of the way
+                    await self._move(back, f"pour-cup-back-{a.to_item}-{k}", clock)
+                    raise
             except (ActionFailed, DomainError) as exc:
                 refused.append(f"spot {k}: {exc}")
                 self.log.info("pour_spot_refused", spot=k, reason=str(exc))

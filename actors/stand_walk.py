@@ -23,8 +23,6 @@ from domain.grounding.world import SupportSurface
 from domain.messages import CommandAck, FootstepPlan, FootstepPlanRequest, WalkCommand, WalkPhase
 
 FOOTSTEP_PLAN = K.RPC.format(service="footstep/plan")
-MAP_NOT_READY = ("no map yet", "outside the map", "not on the cloud")
-"""Refusals of the footstep planner that a fuller map may lift."""
 
 
 class WalkFailed(Exception):
@@ -34,13 +32,16 @@ class WalkFailed(Exception):
 @dataclass(frozen=True)
 class StandWalkParams:
     """standoff_m [m]: from the support's edge to the stand pose; near_m [m], near_rad [rad]: a
-    robot this near the stand pose does not walk (the base sways a few cm as the arms move);
-    arrive_m [m], arrive_rad [rad]: how near a walk must end; attempts: walks tried (each re-planned from where
+    robot this near the stand pose does not walk (the base sways a few cm as the arms move), and
+    a walk that ends further off fails; arrive_m [m], arrive_rad [rad]: a walk that ends further
+    off than this is planned again from there (unless the planner has the feet at the goal within
+    its own goal tolerance); attempts: walks tried (each re-planned from where
     the robot stands); plan_budget_s [s]: the footstep planner's time; walk_timeout_s [s]: the
-    longest a walk may take; max_stride_m [m], max_turn_rad [rad]: the footstep planner's
+    longest a walk may take; map_wait_s [s]: how long a refused plan is asked again (the rolling
+    laser's sweep fills the map in over seconds: "no map yet", "goal outside the map", holes that
+    leave the goal unreachable); max_stride_m [m], max_turn_rad [rad]: the footstep planner's
     successors are cut to strides and turns the walking controller takes in its stride (its
-    straight pattern puts footsteps 0.2 m apart; 0.3 m strides made it fall); map_wait_s [s]: how long a plan refused for want of map (the
-    rolling laser's sweep still filling it) is asked again."""
+    straight pattern puts footsteps 0.2 m apart; 0.3 m strides made it fall)."""
 
     standoff_m: float = 0.47
     near_m: float = 0.15
@@ -102,8 +103,8 @@ class StandWalk:
             self._log("footstep_plan", status=plan.status, reason=plan.reason, steps=len(plan.steps),  # type: ignore[attr-defined]
                       left=np.round(soles["left"], 3).tolist(), right=np.round(soles["right"], 3).tolist(),
                       goal=np.round(goal, 3).tolist())
-            unmapped = plan.status == "no_plan" and any(w in plan.reason for w in MAP_NOT_READY)
-            if not unmapped or asyncio.get_running_loop().time() > deadline:
+            # the map is the rolling laser's sweep still filling in: holes and edges move each sweep
+            if plan.status == "reached" or asyncio.get_running_loop().time() > deadline:
                 return plan  # type: ignore[return-value]
             with perception():  # type: ignore[attr-defined]
                 await asyncio.sleep(0.5)
@@ -120,7 +121,9 @@ class StandWalk:
             if steps and arrived(self._base_pose(), goal, p.arrive_m, p.arrive_rad):
                 return steps, goal
             plan = await self._plan(goal, p, perception, planning)
-            if plan.status != "reached" or not plan.steps:
+            if plan.status == "reached" and not plan.steps:
+                break  # the planner has the feet at the goal already (within its goal tolerance)
+            if plan.status != "reached":
                 raise WalkFailed(f"no footstep plan to the stand pose {np.round(goal, 3).tolist()} of {support.name}: "
                                  f"{plan.status} ({plan.reason})")
             with execution():  # type: ignore[attr-defined]
@@ -137,7 +140,7 @@ class StandWalk:
                 await asyncio.sleep(0.5)  # the odometry settles with the robot standing
             steps += len(plan.steps)
         base = self._base_pose()
-        if not arrived(base, goal, p.arrive_m, p.arrive_rad):
+        if not arrived(base, goal, p.near_m, p.near_rad):
             miss = float(np.hypot(*(base[:2] - goal[:2])))
             raise WalkFailed(f"not at the stand pose of {support.name} after {p.attempts} walks: {miss * 1e3:.0f} mm, "
                              f"{math.degrees(abs(base[2] - goal[2])):.0f} deg off")

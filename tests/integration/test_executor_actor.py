@@ -1,6 +1,8 @@
 """The executor actor on a real bus with the sim, sensors, tracker and IK: a symbolic reach toward
 the tracked cup runs and reports its P/M/E times; exec/stop halts the arm at once and the action
-is reported "stopped"; actions it cannot carry out fail with a clear reason and nothing moves."""
+is reported "stopped"; actions it cannot carry out fail with a clear reason and nothing moves.
+From 1 m back, with the footstep planner: a reach walks to the table's stand location first, and
+exec/stop ends that walk at the next breakpoint; the next reach walks on from there."""
 
 from __future__ import annotations
 
@@ -12,10 +14,18 @@ import numpy as np
 import pytest
 
 from bus.session import Bus, Subscription, wall_stamp
-from domain.messages import ActionCommand, ActionStatus, JointState, ObjectPose, StopCommand
+from domain.messages import (
+    ActionCommand,
+    ActionStatus,
+    JointState,
+    ObjectPose,
+    SimTruth,
+    StopCommand,
+    WalkPhase,
+)
 from domain.robot import talos
 from tests.integration.conftest import ActorProcesses, wait_alive
-from tests.integration.test_tea_task import tea_system
+from tests.integration.test_tea_task import AT_TABLE, tea_system
 
 ARM = talos.ARM_JOINTS["right"]
 
@@ -34,9 +44,9 @@ async def arm_positions(sub: Subscription) -> tuple[float, np.ndarray]:
     return joints.stamp.robot_time_s, np.array([joints.position[index[j]] for j in ARM])
 
 
-async def start(router: Bus, actors: ActorProcesses) -> None:
-    system = tea_system()
-    names = ("sim", "sensors", "tracker", "ik", "executor")
+async def start(router: Bus, actors: ActorProcesses, walk: bool = False) -> None:
+    system = tea_system(at_table=not walk)
+    names = ("sim", "sensors", "footstep", "executor") if walk else ("sim", "sensors", "tracker", "ik", "executor")
     for name in names:
         actors.start(system[name]["module"], name, json.dumps(system[name].get("params", {})))
     for name in names:
@@ -94,3 +104,35 @@ async def test_actions_it_cannot_carry_out_fail_clearly_and_nothing_moves(router
         assert status.state == "failed" and fragment in status.detail, status.detail
     _, after = await arm_positions(joints)
     assert float(np.max(np.abs(after - before))) < 0.02
+
+
+async def test_a_stop_ends_the_walk_to_the_table_at_the_next_breakpoint_and_the_next_reach_walks_on(
+        router: Bus, actors: ActorProcesses) -> None:
+    statuses = router.subscribe("exec/status", capacity=256)
+    phases = router.subscribe("robot/walk/phase", capacity=256)
+    truths = router.subscribe("sim/truth/world", latest_only=True)
+    await start(router, actors, walk=True)  # no tracker, no IK: only the walk can succeed
+    start_x = (await truths.get()).decode(SimTruth).base.position[0]
+    router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=1, name="reach_grasp", args=("rarm", "cup", "table")))
+    async with asyncio.timeout(40):  # the plan waits for the laser's map, then the first swing
+        while (await phases.get()).decode(WalkPhase).phase != "single":
+            pass
+    router.put("exec/stop", StopCommand(stamp=wall_stamp(), reason="test: stop the walk"))
+    stopped = await next_status(statuses, 1, ("stopped", "succeeded", "failed"), timeout=10)
+    assert stopped.state == "stopped", stopped.detail
+    seen: list[str] = []
+    async with asyncio.timeout(5):  # the swing ends, then the robot stands
+        while not seen or seen[-1] != "standing":
+            seen.append((await phases.get()).decode(WalkPhase).phase)
+    assert seen.count("single") <= 1, seen  # at most the swing under way when the stop came
+    await asyncio.sleep(1.5)
+    halted = (await truths.get()).decode(SimTruth).base.position
+    assert start_x + 0.02 < halted[0] < AT_TABLE[0] - 0.3, f"stopped at x {halted[0]:.2f} (from {start_x:.2f})"
+    assert halted[2] > 0.8, "the robot fell"
+    router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=2, name="reach_grasp", args=("rarm", "cup", "table")))
+    ended = await next_status(statuses, 2, ("succeeded", "failed", "stopped"), timeout=60)
+    arrived = (await truths.get()).decode(SimTruth).base.position
+    print(json.dumps({"stopped_at_x": round(float(halted[0]), 3), "arrived": np.round(arrived, 3).tolist(),
+                      "phases_after_stop": seen, "second": ended.detail}))
+    assert abs(arrived[0] - AT_TABLE[0]) < 0.1 and abs(arrived[1] - AT_TABLE[1]) < 0.1, arrived
+    assert ended.state == "failed" and "tracked pose" in ended.detail, ended.detail  # no tracker here: the walk did its part

@@ -242,8 +242,6 @@ async def test_tea_task_walks_to_the_table_and_pours_with_the_thesis_plan(router
     assert sum(r.state == "failed" for r in reports) <= 2, timeline(reports)
     truth = (await truths.get()).decode(SimTruth)
     assert truth.objects["cup"].position[2] > 0.7, "the cup is not held above the table at the end"
-    first = next(r for r in reports if r.state == "succeeded")
-    assert first.name == "reach_grasp" and first.detail.startswith("walked"), first.detail
     walked = np.asarray(truth.base.position[:2]) - np.asarray(start[:2])
     assert abs(walked[0] - (AT_TABLE[0] - start[0])) < 0.1 and abs(walked[1]) < 0.1, f"walked {walked} from {start}"
 
