@@ -55,6 +55,7 @@ from domain.execution import (
     lifted,
     nominal_hold,
     parse_action,
+    retarget,
     side_grasp,
     target_moved,
     translated,
@@ -108,6 +109,7 @@ class ExecutorActor(Actor):
         "look": [0.78, 0.0],
         "track": {"plastic_bottle": [0.5, 0.22, 0.82], "cup": [0.5, -0.22, 0.77]},
         "replan_threshold_m": 0.03,
+        "retarget_above_m": 0.008,
         "max_replans": 5,
         "feedback_period_s": 0.1,
         "lift_m": 0.15,
@@ -628,6 +630,15 @@ class ExecutorActor(Actor):
 
         # stage 1: to the pre-grasp pose; the hand lands a few cm off (the walker balances with its legs)
         pre, centre, replans = await self._follow(a, side, pregrasp, "pregrasp", clock, feedback, centre, 0)
+        # what moved less than the re-plan threshold since the last re-plan (the end of a slide) is
+        # taken up here, while the hand is still clear of the item: a slid bottle's last 2.8 cm left
+        # the fingers closing beside it
+        latest = self._latest(a.item)
+        if latest is not None:
+            now = np.asarray(latest.pose.position, dtype=float)
+            if retarget(centre, now, float(self.params["retarget_above_m"]), 2 * feedback.threshold_m):
+                self.log.info("pregrasp_retarget", item=a.item, moved_m=round(float(np.linalg.norm(now - centre)), 3))
+                centre, pre = now, pregrasp(now)
         aim = pre
         for k in range(int(self.params["corrections"])):  # servo the hand onto the pre-grasp pose
             error = self._tool(side)[:3, 3] - pre[:3, 3]
@@ -759,10 +770,6 @@ class ExecutorActor(Actor):
                 bottle = self._held(a.from_item, pour_side)
                 top, _, _ = tilted_top(self._tool(pour_side), bottle, source, spot - bottle, tilt, pivot_up)
                 cup_centre = cup_spot(top, target, clearance)
-                # the tilt toward where the cup will be, before the cup moves: a spot whose tilt is refused
-                # then costs no cup motion (the bottle moving on to the next spot knocked it out of the
-                # fingers against a cup already under it once)
-                await self._plan_tilt(pour_side, a.from_item, cup_centre, clock)
                 cup_before = self._tool(hold_side)
                 cup_tool = upright_hold_tool(cup_centre, self._shoulder(hold_side), *cup_grasp)
                 plan = await self._plan_once(hold_side, "reach", cup_tool, clock, **still)
@@ -771,7 +778,10 @@ class ExecutorActor(Actor):
                 try:
                     plan = await self._plan_tilt(pour_side, a.from_item, self._held(a.to_item, hold_side), clock)
                 except (ActionFailed, DomainError):
-                    back = await self._plan_once(hold_side, "reach", cup_before, clock, **still)  # the cup out of the way
+                    # the cup out of the bottle's way before the next spot: moving on, the bottle was once
+                    # knocked out of the fingers against the cup under it (the tilt planned before the cup
+                    # moved, to spare that motion, was refused where the tilt after it was not)
+                    back = await self._plan_once(hold_side, "reach", cup_before, clock, **still)
                     await self._move(back, f"pour-cup-back-{a.to_item}-{k}", clock)
                     raise
             except (ActionFailed, DomainError) as exc:

@@ -12,7 +12,7 @@ from domain.execution.actions import (
     parse_action,
 )
 from domain.execution.errors import ExecutionError, UnknownAction
-from domain.execution.feedback import FeedbackParams, compensated, target_moved
+from domain.execution.feedback import FeedbackParams, compensated, retarget, target_moved
 from domain.execution.geometry import (
     ITEMS,
     ItemGeometry,
@@ -46,6 +46,7 @@ __all__ = [
     "lifted",
     "nominal_hold",
     "parse_action",
+    "retarget",
     "side_grasp",
     "target_moved",
     "translated",

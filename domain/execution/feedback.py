@@ -39,6 +39,15 @@ def target_moved(planned_for: np.ndarray, latest: np.ndarray, params: FeedbackPa
     return distance > params.threshold_m
 
 
+def retarget(planned_for: np.ndarray, latest: np.ndarray, above_m: float, below_m: float) -> bool:
+    """True when the item has moved by more than `above_m` [m] and less than `below_m` [m] since
+    the position [m] the motion was planned for: a move smaller than the re-plan threshold, taken
+    up once the hand has reached the pre-grasp pose (a larger one is not trusted there: a track
+    jumps when the hand comes between camera and item)."""
+    distance = float(np.linalg.norm(np.asarray(latest, dtype=float) - np.asarray(planned_for, dtype=float)))
+    return above_m < distance < below_m
+
+
 def compensated(target: np.ndarray, planned_for: np.ndarray, reached: np.ndarray) -> np.ndarray:
     """The next target for a hand that reached `reached` when sent to `planned_for` (4 x 4 tool
     poses [m]): the target moved by the opposite of the position error. The walking controller

@@ -24,6 +24,7 @@ from domain.execution import (
     hold_in_tool,
     lifted,
     parse_action,
+    retarget,
     side_grasp,
     target_moved,
     tilted_top,
@@ -168,6 +169,14 @@ def test_replan_only_when_the_object_moved_beyond_the_threshold_within_budget(mo
     planned = np.array([0.5, 0.2, 0.82])
     latest = planned + np.array([0.0, moved, 0.0])
     assert target_moved(planned, latest, params, done) == (moved > 0.02 and done < 5)
+
+
+@given(moved=st.floats(0.0, 0.2), heading=st.floats(-math.pi, math.pi))
+def test_a_small_move_is_taken_up_at_the_pregrasp_and_a_jump_is_not(moved: float, heading: float) -> None:
+    planned = np.array([0.5, 0.2, 0.82])
+    latest = planned + moved * np.array([math.cos(heading), math.sin(heading), 0.0])
+    assert retarget(planned, latest, 0.008, 0.06) == (0.008 < float(np.linalg.norm(latest - planned)) < 0.06)
+    assert not retarget(planned, planned, 0.008, 0.06)
 
 
 def test_feedback_params_are_checked() -> None:
