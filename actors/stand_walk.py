@@ -102,7 +102,10 @@ class StandWalk:
                     expected=FootstepPlan)
             self._log("footstep_plan", status=plan.status, reason=plan.reason, steps=len(plan.steps),  # type: ignore[attr-defined]
                       left=np.round(soles["left"], 3).tolist(), right=np.round(soles["right"], 3).tolist(),
-                      goal=np.round(goal, 3).tolist())
+                      goal=np.round(goal, 3).tolist(),
+                      footsteps=[[s.side[0], *np.round(s.pose[:3, 3], 3).tolist(),
+                                  round(float(np.degrees(np.arccos(np.clip(s.pose[2, 2], -1.0, 1.0)))), 1)]
+                                 for s in plan.steps])  # side, x, y, z [m], tilt [deg]
             # the map is the rolling laser's sweep still filling in: holes and edges move each sweep
             if plan.status == "reached" or asyncio.get_running_loop().time() > deadline:
                 return plan  # type: ignore[return-value]

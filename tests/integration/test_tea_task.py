@@ -63,8 +63,8 @@ TASK_TIMEOUT_S = 150.0
 pytestmark = [pytest.mark.slow]
 completes = pytest.mark.skipif(
     not os.environ.get("HYOKA_TEA_E2E"),
-    reason="the tea task completes, but not in every run yet (docs/executor.md, 'State': a dropped item, a "
-           "refused grasp); `make e2e` runs these (HYOKA_TEA_E2E=1)",
+    reason="the tea task completes in most runs but not in every one (docs/executor.md, 'State': an item "
+           "slipping out of the fingers, a fall); `make e2e` runs these (HYOKA_TEA_E2E=1)",
 )
 """The tests that need the whole task to complete; the bad-goal test runs always."""
 
