@@ -17,10 +17,17 @@ import numpy as np
 
 from bus import keys as K
 from bus.session import wall_stamp
-from domain.execution.stand import arrived, stand_pose
+from domain.execution.stand import arrived, levelled, stance_soles, stand_pose
 from domain.footstep.successors import SuccessorSet
 from domain.grounding.world import SupportSurface
-from domain.messages import CommandAck, FootstepPlan, FootstepPlanRequest, WalkCommand, WalkPhase
+from domain.messages import (
+    CommandAck,
+    FootstepPlan,
+    FootstepPlanRequest,
+    StepTarget,
+    WalkCommand,
+    WalkPhase,
+)
 
 FOOTSTEP_PLAN = K.RPC.format(service="footstep/plan")
 
@@ -41,7 +48,15 @@ class StandWalkParams:
     laser's sweep fills the map in over seconds: "no map yet", "goal outside the map", holes that
     leave the goal unreachable); max_stride_m [m], max_turn_rad [rad]: the footstep planner's
     successors are cut to strides and turns the walking controller takes in its stride (its
-    straight pattern puts footsteps 0.2 m apart; 0.3 m strides made it fall)."""
+    straight pattern puts footsteps 0.2 m apart; 0.3 m strides made it fall); stance_width_m [m],
+    stance_tolerance_m [m], stance_tolerance_rad [rad]: after the planned walk, feet whose midpoint
+    is further than this from the stand pose step straight to the stand stance (both soles side by
+    side stance_width_m apart): the planner's lattice (4 cm cells, 10 cm goal tolerance) ended its
+    walks 2-3 cm short, and a smaller tolerance made it run out of time; level_below_rad [rad],
+    level_within_m [m]: planned soles within this of level and of the standing soles' height are
+    put level at that height (the heightmap's plane fits tilted them 0.2-0.8 deg and 3-9 mm down
+    on the flat floor; the walks that fell had the larger tilts); stagger_m [m]: feet further apart
+    than this along the front foot's heading are squared up first (the rear foot beside the front one)."""
 
     standoff_m: float = 0.47
     near_m: float = 0.15
@@ -54,6 +69,12 @@ class StandWalkParams:
     map_wait_s: float = 15.0
     max_stride_m: float = 0.2
     max_turn_rad: float = 0.15
+    stance_width_m: float = 0.2
+    stance_tolerance_m: float = 0.012
+    stance_tolerance_rad: float = 0.03
+    level_below_rad: float = 0.05
+    stagger_m: float = 0.05
+    level_within_m: float = 0.02
 
     def successors(self) -> list[list[float]]:
         """The default TALOS successor offsets (x, y, theta) within the stride and turn limits."""
@@ -112,6 +133,56 @@ class StandWalk:
             with perception():  # type: ignore[attr-defined]
                 await asyncio.sleep(0.5)
 
+    async def _walk(self, footsteps: tuple[StepTarget, ...], command_id: str, p: StandWalkParams,
+                    execution: Callable[[], object]) -> None:
+        """Send the footsteps and wait until the robot stands again."""
+        with execution():  # type: ignore[attr-defined]
+            self._standing.clear()
+            ack = await self._request(K.ROBOT_WALK, WalkCommand(stamp=wall_stamp(), command_id=command_id,
+                                                                steps=footsteps), timeout=5.0, expected=CommandAck)
+            if not ack.accepted:  # type: ignore[attr-defined]
+                self._standing.set()
+                raise WalkFailed(f"the walk was refused: {ack.detail}")  # type: ignore[attr-defined]
+            try:
+                await asyncio.wait_for(self._standing.wait(), p.walk_timeout_s)
+            except TimeoutError as exc:
+                raise WalkFailed(f"the walk {command_id} did not end in {p.walk_timeout_s} s") from exc
+            await asyncio.sleep(0.5)  # the odometry settles with the robot standing
+
+    async def _square_up(self, p: StandWalkParams, execution: Callable[[], object]) -> int:
+        """A robot standing with one foot ahead (a walk stopped at a breakpoint) first brings the
+        rear foot beside the front one: walks planned from the staggered stance, whose first swing
+        passes the other foot by 0.4 m, fell in 3 of 5 trials. Returns the steps taken (0 or 1)."""
+        soles, sole_z = self._soles()
+        front = max(soles, key=lambda side: float(np.cos(soles[side][2]) * soles[side][0] + np.sin(soles[side][2]) * soles[side][1]))
+        rear = "left" if front == "right" else "right"
+        f, r = soles[front], soles[rear]
+        ahead = (f[:2] - r[:2]) @ np.array([math.cos(f[2]), math.sin(f[2])])
+        if abs(float(ahead)) <= p.stagger_m:
+            return 0
+        centre = f[:2] + (p.stance_width_m / 2.0) * np.array([-math.sin(f[2]), math.cos(f[2])]) * (1.0 if rear == "left" else -1.0)
+        target = stance_soles(np.array([centre[0], centre[1], f[2]]), p.stance_width_m, sole_z)[rear]
+        self._log("squared_up", rear=rear, ahead_m=round(float(ahead), 3))  # type: ignore[attr-defined]
+        await self._walk((StepTarget(side=rear, pose=target),), "square-up", p, execution)
+        return 1
+
+    async def _adjust_stance(self, goal: np.ndarray, p: StandWalkParams, execution: Callable[[], object]) -> int:
+        """Step both feet to the stand stance when their midpoint is off the stand pose; returns the
+        steps taken (0 or 2)."""
+        soles, sole_z = self._soles()
+        mid = (soles["left"] + soles["right"]) / 2.0
+        yaw = math.atan2(math.sin(soles["left"][2]) + math.sin(soles["right"][2]),
+                         math.cos(soles["left"][2]) + math.cos(soles["right"][2]))
+        if arrived(np.array([mid[0], mid[1], yaw]), goal, p.stance_tolerance_m, p.stance_tolerance_rad):
+            return 0
+        stance = stance_soles(goal, p.stance_width_m, sole_z)
+        far = {side: float(np.hypot(*(stance[side][:2, 3] - soles[side][:2]))) for side in stance}
+        order = sorted(stance, key=lambda side: -far[side])  # the foot further off steps first
+        self._log("stance_adjusted", feet_mid=np.round([mid[0], mid[1], yaw], 3).tolist(),  # type: ignore[attr-defined]
+                  goal=np.round(goal, 3).tolist(), first=order[0])
+        await self._walk(tuple(StepTarget(side=side, pose=stance[side]) for side in order), "stance", p, execution)
+        return 2
+
     async def walk_to(self, support: SupportSurface, p: StandWalkParams, perception: Callable[[], object],
                       planning: Callable[[], object], execution: Callable[[], object]) -> tuple[int, np.ndarray]:
         """Walk until the base is at the stand pose; returns the steps walked and the goal pose.
@@ -120,28 +191,23 @@ class StandWalk:
         steps = 0
         if arrived(self._base_pose(), goal, p.near_m, p.near_rad):
             return steps, goal
+        steps += await self._square_up(p, execution)
         for _attempt in range(p.attempts):
             if steps and arrived(self._base_pose(), goal, p.arrive_m, p.arrive_rad):
-                return steps, goal
+                break
             plan = await self._plan(goal, p, perception, planning)
             if plan.status == "reached" and not plan.steps:
                 break  # the planner has the feet at the goal already (within its goal tolerance)
             if plan.status != "reached":
                 raise WalkFailed(f"no footstep plan to the stand pose {np.round(goal, 3).tolist()} of {support.name}: "
                                  f"{plan.status} ({plan.reason})")
-            with execution():  # type: ignore[attr-defined]
-                self._standing.clear()
-                ack = await self._request(K.ROBOT_WALK, WalkCommand(stamp=wall_stamp(), command_id=f"walk-{support.name}",
-                                                                    steps=plan.steps), timeout=5.0, expected=CommandAck)
-                if not ack.accepted:  # type: ignore[attr-defined]
-                    self._standing.set()
-                    raise WalkFailed(f"the walk was refused: {ack.detail}")  # type: ignore[attr-defined]
-                try:
-                    await asyncio.wait_for(self._standing.wait(), p.walk_timeout_s)
-                except TimeoutError as exc:
-                    raise WalkFailed(f"the walk to {support.name} did not end in {p.walk_timeout_s} s") from exc
-                await asyncio.sleep(0.5)  # the odometry settles with the robot standing
+            _, floor_z = self._soles()
+            footsteps = tuple(StepTarget(side=st.side, pose=levelled(st.pose, floor_z, p.level_below_rad, p.level_within_m),
+                                         swing_height_m=st.swing_height_m, duration_s=st.duration_s) for st in plan.steps)
+            await self._walk(footsteps, f"walk-{support.name}", p, execution)
             steps += len(plan.steps)
+        if steps:
+            steps += await self._adjust_stance(goal, p, execution)
         base = self._base_pose()
         if not arrived(base, goal, p.near_m, p.near_rad):
             miss = float(np.hypot(*(base[:2] - goal[:2])))

@@ -5,7 +5,10 @@ For each item and each offset of the perceived centre (in the grasp frame: x acr
 back, y along the fingers' closing, z back along the approach toward the robot), the in-process
 robot of tests/scenario/test_sim_tea_motions.py (MuJoCo, the walking controller balancing, the IK
 as the IK actor plans, the executor's grasp geometry and stand-off) reaches for the perceived
-centre, closes and lifts 10 cm (a motion the IK refuses is reported "refused", not tried). Side by side in one run: whether the item came up, how far the
+centre, closes and lifts 10 cm (a motion the IK refuses is reported "refused", not tried). The
+executor's servo corrections at the pre-grasp pose and the grasp point are not run here, so the
+hand's own landing error (a few mm to 3 cm as the walker balances) adds to the offset: the
+figures are a lower bound of what the executor tolerates. Side by side in one run: whether the item came up, how far the
 approach pushed it before the close [mm], and the gripper closure (1: closed on nothing).
 
     .venv/bin/python bench/grasp.py [--quick]

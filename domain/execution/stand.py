@@ -35,3 +35,39 @@ def arrived(base: np.ndarray, goal: np.ndarray, tolerance_m: float, tolerance_ra
     b, g = np.asarray(base, dtype=float), np.asarray(goal, dtype=float)
     turn = (float(b[2]) - float(g[2]) + math.pi) % (2 * math.pi) - math.pi
     return bool(np.hypot(*(b[:2] - g[:2])) <= tolerance_m and abs(turn) <= tolerance_rad)
+
+
+def stance_soles(goal: np.ndarray, width_m: float, sole_z_m: float = 0.0) -> dict[str, np.ndarray]:
+    """Both soles' poses (4 x 4 [m]) standing side by side `width_m` [m] apart (centre to centre)
+    at the planar pose `goal` (x, y, yaw), their soles at height `sole_z_m` [m]: the stance a walk
+    to a stand pose ends in."""
+    g = np.asarray(goal, dtype=float)
+    if g.shape[0] < 3 or not np.all(np.isfinite(g[:3])):
+        raise ExecutionError(f"goal must hold 3 finite numbers (x, y, yaw), got {goal!r}")
+    if not (math.isfinite(width_m) and width_m > 0) or not math.isfinite(sole_z_m):
+        raise ExecutionError(f"width_m must be > 0 and sole_z_m finite, got {width_m}, {sole_z_m}")
+    c, s = math.cos(float(g[2])), math.sin(float(g[2]))
+    out = {}
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        pose = np.eye(4)
+        pose[:3, :3] = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        pose[:3, 3] = [g[0] - s * sign * width_m / 2, g[1] + c * sign * width_m / 2, sole_z_m]
+        out[side] = pose
+    return out
+
+
+def levelled(sole: np.ndarray, floor_z_m: float, max_tilt_rad: float, max_step_m: float) -> np.ndarray:
+    """A planned sole pose (4 x 4 [m]) put level at `floor_z_m` [m], keeping its x, y and yaw, when
+    it is within `max_tilt_rad` [rad] of level and `max_step_m` [m] of that height (the heightmap's
+    plane fit on a flat floor: a few mm and a fraction of a degree of noise); else unchanged."""
+    pose = np.asarray(sole, dtype=float)
+    if pose.shape != (4, 4) or not np.all(np.isfinite(pose)):
+        raise ExecutionError("sole must be a finite 4 x 4 pose")
+    tilt = math.acos(max(-1.0, min(1.0, float(pose[2, 2]))))
+    if tilt > max_tilt_rad or abs(float(pose[2, 3]) - floor_z_m) > max_step_m:
+        return pose.copy()
+    yaw = math.atan2(float(pose[1, 0]), float(pose[0, 0]))
+    out = np.eye(4)
+    out[:3, :3] = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0], [0.0, 0.0, 1.0]])
+    out[:3, 3] = [pose[0, 3], pose[1, 3], floor_z_m]
+    return out

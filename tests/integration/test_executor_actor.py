@@ -134,5 +134,5 @@ async def test_a_stop_ends_the_walk_to_the_table_at_the_next_breakpoint_and_the_
     arrived = (await truths.get()).decode(SimTruth).base.position
     print(json.dumps({"stopped_at_x": round(float(halted[0]), 3), "arrived": np.round(arrived, 3).tolist(),
                       "phases_after_stop": seen, "second": ended.detail}))
-    assert abs(arrived[0] - AT_TABLE[0]) < 0.1 and abs(arrived[1] - AT_TABLE[1]) < 0.1, arrived
+    assert abs(arrived[0] - AT_TABLE[0]) < 0.03 and abs(arrived[1] - AT_TABLE[1]) < 0.03, arrived  # truth
     assert ended.state == "failed" and "tracked pose" in ended.detail, ended.detail  # no tracker here: the walk did its part

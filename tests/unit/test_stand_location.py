@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
 
 from actors.stand_walk import StandWalkParams
 from domain.execution.errors import ExecutionError
-from domain.execution.stand import arrived, stand_pose
+from domain.execution.stand import arrived, levelled, stance_soles, stand_pose
 from domain.footstep.successors import SuccessorSet
 from domain.grounding.world import SupportSurface, tea_world
 from domain.robot import talos
@@ -83,3 +84,33 @@ def test_the_walks_successors_keep_to_the_walkers_stride() -> None:
     assert len(kept) > 0 and np.all(np.abs(kept[:, 0]) <= 0.2 + 1e-9) and np.all(np.abs(kept[:, 2]) <= 0.15 + 1e-9)
     assert len(kept) < len(SuccessorSet.talos_default().offsets)
     SuccessorSet(kept)  # a valid set for the planner
+
+
+@given(x=coords, y=coords, yaw=st.floats(-math.pi, math.pi), width=st.floats(0.1, 0.4))
+def test_the_stand_stance_puts_the_soles_side_by_side_about_the_stand_pose(x: float, y: float, yaw: float,
+                                                                           width: float) -> None:
+    soles = stance_soles(np.array([x, y, yaw]), width, 0.01)
+    left, right = soles["left"], soles["right"]
+    assert np.allclose((left[:2, 3] + right[:2, 3]) / 2, [x, y])
+    assert math.isclose(float(np.linalg.norm(left[:2, 3] - right[:2, 3])), width, rel_tol=1e-9)
+    to_left = np.array([-math.sin(yaw), math.cos(yaw)])
+    assert (left[:2, 3] - right[:2, 3]) @ to_left > 0  # the left sole on the left
+    for pose in (left, right):
+        assert np.allclose(pose[:3, :3] @ pose[:3, :3].T, np.eye(3)) and math.isclose(pose[2, 3], 0.01)
+        assert abs(math.remainder(math.atan2(pose[1, 0], pose[0, 0]) - yaw, 2 * math.pi)) < 1e-9
+    with pytest.raises(ExecutionError, match="width_m"):
+        stance_soles(np.array([x, y, yaw]), 0.0)
+
+
+@given(tilt=st.floats(0.0, 0.2), dz=st.floats(-0.05, 0.05), yaw=st.floats(-3.0, 3.0))
+def test_near_level_soles_are_put_level_and_others_are_left_alone(tilt: float, dz: float, yaw: float) -> None:
+    sole = np.eye(4)
+    sole[:3, :3] = (Rotation.from_euler("z", yaw) * Rotation.from_euler("x", tilt)).as_matrix()
+    sole[:3, 3] = [0.3, -0.1, 0.002 + dz]
+    out = levelled(sole, 0.002, 0.05, 0.02)
+    if tilt <= 0.05 and abs(dz) <= 0.02:
+        assert np.allclose(out[:3, 2], [0.0, 0.0, 1.0]) and math.isclose(out[2, 3], 0.002)
+        assert np.allclose(out[:2, 3], [0.3, -0.1])
+        assert abs(math.remainder(math.atan2(out[1, 0], out[0, 0]) - math.atan2(sole[1, 0], sole[0, 0]), 2 * math.pi)) < 1e-9
+    else:
+        assert np.allclose(out, sole)
