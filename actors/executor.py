@@ -677,6 +677,7 @@ class ExecutorActor(Actor):
         closure = self._closure(side)
         if closure >= float(self.params["empty_closure"]):
             await self._grip(side, False, clock)
+            await self._withdraw(side, clock)  # the open hand out of where the item was, before the retry
             raise ActionFailed(f"the {side} gripper closed on nothing (closure {closure:.2f}; hand {miss * 1e3:.0f} mm "
                                f"from the grasp point): {a.item} was not between the fingers")
         self._remember_hold(a.item, side, centre)  # the hand now hides much of the item from the camera
@@ -709,11 +710,14 @@ class ExecutorActor(Actor):
         await self._grip(side, False, clock)
         await self._retrack(a.item, side)
         self.holding.pop(a.item, None)
-        tool = self._tool(side)
-        back = translated(tool, tool[:3, 2] * float(self.params["withdraw_m"]))  # tool +z points back along the approach
-        plan = await self._plan(side, "reach", back, clock)
-        await self._move(plan, f"withdraw-{side}", clock)
+        await self._withdraw(side, clock)
         return f"released {a.item}"
+
+    async def _withdraw(self, side: str, clock: PmeClock) -> None:
+        """The hand `withdraw_m` straight back along its approach (tool +z points back along it)."""
+        tool = self._tool(side)
+        plan = await self._plan(side, "reach", translated(tool, tool[:3, 2] * float(self.params["withdraw_m"])), clock)
+        await self._move(plan, f"withdraw-{side}", clock)
 
     def _in_base(self, forward_m: float, left_m: float) -> np.ndarray:
         """A point [m] (x, y) given in the robot's heading from its base (odometry)."""

@@ -69,7 +69,7 @@ class StandWalkParams:
     map_wait_s: float = 15.0
     max_stride_m: float = 0.2
     max_turn_rad: float = 0.15
-    stance_width_m: float = 0.2
+    stance_width_m: float = 0.17
     stance_tolerance_m: float = 0.012
     stance_tolerance_rad: float = 0.03
     level_below_rad: float = 0.05
