@@ -17,7 +17,14 @@ import numpy as np
 
 from bus import keys as K
 from bus.session import wall_stamp
-from domain.execution.stand import arrived, levelled, stance_soles, stand_pose
+from domain.execution.stand import (
+    arrived,
+    feet_pose,
+    levelled,
+    squared_up,
+    stance_soles,
+    stand_pose,
+)
 from domain.footstep.successors import SuccessorSet
 from domain.grounding.world import SupportSurface
 from domain.messages import (
@@ -154,15 +161,11 @@ class StandWalk:
         rear foot beside the front one: walks planned from the staggered stance, whose first swing
         passes the other foot by 0.4 m, fell in 3 of 5 trials. Returns the steps taken (0 or 1)."""
         soles, sole_z = self._soles()
-        front = max(soles, key=lambda side: float(np.cos(soles[side][2]) * soles[side][0] + np.sin(soles[side][2]) * soles[side][1]))
-        rear = "left" if front == "right" else "right"
-        f, r = soles[front], soles[rear]
-        ahead = (f[:2] - r[:2]) @ np.array([math.cos(f[2]), math.sin(f[2])])
-        if abs(float(ahead)) <= p.stagger_m:
+        step = squared_up(soles, p.stance_width_m, sole_z, p.stagger_m)
+        if step is None:
             return 0
-        centre = f[:2] + (p.stance_width_m / 2.0) * np.array([-math.sin(f[2]), math.cos(f[2])]) * (1.0 if rear == "left" else -1.0)
-        target = stance_soles(np.array([centre[0], centre[1], f[2]]), p.stance_width_m, sole_z)[rear]
-        self._log("squared_up", rear=rear, ahead_m=round(float(ahead), 3))  # type: ignore[attr-defined]
+        rear, target, ahead = step
+        self._log("squared_up", rear=rear, ahead_m=round(ahead, 3))  # type: ignore[attr-defined]
         await self._walk((StepTarget(side=rear, pose=target),), "square-up", p, execution)
         return 1
 
@@ -170,15 +173,13 @@ class StandWalk:
         """Step both feet to the stand stance when their midpoint is off the stand pose; returns the
         steps taken (0 or 2)."""
         soles, sole_z = self._soles()
-        mid = (soles["left"] + soles["right"]) / 2.0
-        yaw = math.atan2(math.sin(soles["left"][2]) + math.sin(soles["right"][2]),
-                         math.cos(soles["left"][2]) + math.cos(soles["right"][2]))
-        if arrived(np.array([mid[0], mid[1], yaw]), goal, p.stance_tolerance_m, p.stance_tolerance_rad):
+        feet = feet_pose(soles)
+        if arrived(feet, goal, p.stance_tolerance_m, p.stance_tolerance_rad):
             return 0
         stance = stance_soles(goal, p.stance_width_m, sole_z)
         far = {side: float(np.hypot(*(stance[side][:2, 3] - soles[side][:2]))) for side in stance}
         order = sorted(stance, key=lambda side: -far[side])  # the foot further off steps first
-        self._log("stance_adjusted", feet_mid=np.round([mid[0], mid[1], yaw], 3).tolist(),  # type: ignore[attr-defined]
+        self._log("stance_adjusted", feet_mid=np.round(feet, 3).tolist(),  # type: ignore[attr-defined]
                   goal=np.round(goal, 3).tolist(), first=order[0])
         await self._walk(tuple(StepTarget(side=side, pose=stance[side]) for side in order), "stance", p, execution)
         return 2

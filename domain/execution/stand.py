@@ -71,3 +71,30 @@ def levelled(sole: np.ndarray, floor_z_m: float, max_tilt_rad: float, max_step_m
     out[:3, :3] = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0], [0.0, 0.0, 1.0]])
     out[:3, 3] = [pose[0, 3], pose[1, 3], floor_z_m]
     return out
+
+
+def feet_pose(soles: dict[str, np.ndarray]) -> np.ndarray:
+    """The planar pose (x [m], y [m], yaw [rad]) of a stance: the soles' midpoint and mean heading,
+    from planar sole poses (x, y, yaw) keyed "left" and "right"."""
+    left, right = (np.asarray(soles[side], dtype=float) for side in ("left", "right"))
+    yaw = math.atan2(math.sin(left[2]) + math.sin(right[2]), math.cos(left[2]) + math.cos(right[2]))
+    return np.array([(left[0] + right[0]) / 2.0, (left[1] + right[1]) / 2.0, yaw])
+
+
+def squared_up(soles: dict[str, np.ndarray], width_m: float, sole_z_m: float,
+               stagger_m: float) -> tuple[str, np.ndarray, float] | None:
+    """For a staggered stance (planar sole poses keyed "left"/"right"; one foot more than
+    `stagger_m` [m] ahead of the other along the front foot's heading): the rear side, the pose
+    (4 x 4 [m]) that puts the rear foot beside the front one `width_m` [m] apart at `sole_z_m`, and
+    how far ahead the front foot was [m]. None when the feet are side by side already."""
+    heading = feet_pose(soles)[2]
+    forward = np.array([math.cos(heading), math.sin(heading)])
+    front = max(("left", "right"), key=lambda side: float(np.asarray(soles[side], dtype=float)[:2] @ forward))
+    rear = "left" if front == "right" else "right"
+    f, r = np.asarray(soles[front], dtype=float), np.asarray(soles[rear], dtype=float)
+    ahead = float((f[:2] - r[:2]) @ np.array([math.cos(f[2]), math.sin(f[2])]))
+    if abs(ahead) <= stagger_m:
+        return None
+    to_rear_side = np.array([-math.sin(f[2]), math.cos(f[2])]) * (1.0 if rear == "left" else -1.0)
+    centre = f[:2] + (width_m / 2.0) * to_rear_side
+    return rear, stance_soles(np.array([centre[0], centre[1], f[2]]), width_m, sole_z_m)[rear], ahead

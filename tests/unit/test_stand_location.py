@@ -13,7 +13,14 @@ from scipy.spatial.transform import Rotation
 
 from actors.stand_walk import StandWalkParams
 from domain.execution.errors import ExecutionError
-from domain.execution.stand import arrived, levelled, stance_soles, stand_pose
+from domain.execution.stand import (
+    arrived,
+    feet_pose,
+    levelled,
+    squared_up,
+    stance_soles,
+    stand_pose,
+)
 from domain.footstep.successors import SuccessorSet
 from domain.grounding.world import SupportSurface, tea_world
 from domain.robot import talos
@@ -114,3 +121,25 @@ def test_near_level_soles_are_put_level_and_others_are_left_alone(tilt: float, d
         assert abs(math.remainder(math.atan2(out[1, 0], out[0, 0]) - math.atan2(sole[1, 0], sole[0, 0]), 2 * math.pi)) < 1e-9
     else:
         assert np.allclose(out, sole)
+
+
+@given(x=coords, y=coords, yaw=st.floats(-3.0, 3.0), stagger=st.floats(-0.4, 0.4), width=st.floats(0.15, 0.3))
+def test_a_staggered_stance_is_squared_up_by_the_rear_foot(x: float, y: float, yaw: float, stagger: float,
+                                                           width: float) -> None:
+    forward, to_left = np.array([math.cos(yaw), math.sin(yaw)]), np.array([-math.sin(yaw), math.cos(yaw)])
+    left_xy = np.array([x, y]) + to_left * width / 2 + forward * stagger  # the left foot `stagger` ahead
+    right_xy = np.array([x, y]) - to_left * width / 2
+    soles = {"left": np.array([*left_xy, yaw]), "right": np.array([*right_xy, yaw])}
+    assert np.allclose(feet_pose(soles), [*(left_xy + right_xy) / 2, yaw])
+    step = squared_up(soles, width, 0.0, 0.05)
+    if abs(stagger) <= 0.05:
+        assert step is None
+        return
+    assert step is not None
+    rear, target, ahead = step
+    assert rear == ("right" if stagger > 0 else "left") and math.isclose(abs(ahead), abs(stagger), rel_tol=1e-6)
+    front_xy = left_xy if rear == "right" else right_xy
+    assert np.allclose((target[:2, 3] - front_xy) @ forward, 0.0, atol=1e-9)  # beside the front foot
+    assert math.isclose(float(np.linalg.norm(target[:2, 3] - front_xy)), width, rel_tol=1e-9)
+    side = 1.0 if rear == "left" else -1.0
+    assert (target[:2, 3] - front_xy) @ to_left * side > 0  # on its own side
