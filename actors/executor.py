@@ -57,6 +57,7 @@ from domain.execution import (
     parse_action,
     retarget,
     side_grasp,
+    standing_on,
     target_moved,
     translated,
 )
@@ -110,6 +111,7 @@ class ExecutorActor(Actor):
         "track": {"plastic_bottle": [0.5, 0.22, 0.82], "cup": [0.5, -0.22, 0.77]},
         "replan_threshold_m": 0.03,
         "retarget_above_m": 0.008,
+        "standing_within_m": 0.04,
         "max_replans": 5,
         "feedback_period_s": 0.1,
         "lift_m": 0.15,
@@ -545,7 +547,7 @@ class ExecutorActor(Actor):
             latest = self._latest(a.item)
             if latest is None:
                 continue
-            now = np.asarray(latest.pose.position, dtype=float)
+            now = self._standing(a, latest)
             if target_moved(centre, now, feedback, replans):
                 self.log.info("replan_reach", item=a.item, stage=stage, moved_m=round(float(np.linalg.norm(now - centre)), 3),
                               replans=replans + 1)
@@ -562,6 +564,11 @@ class ExecutorActor(Actor):
                 self.counters["local_replans"] += 1
         await self._wait_until(ends + float(self.params["settle_s"]), clock)
         return target, centre, replans
+
+    def _standing(self, a: ReachGrasp, pose: ObjectPose) -> np.ndarray:
+        """The tracked centre of the item to grasp, its height from the support it stands on."""
+        return standing_on(np.asarray(pose.pose.position, dtype=float), ITEMS[a.item],
+                           self.world.supports[a.support].top_z, float(self.params["standing_within_m"]))
 
     async def _go_home(self, side: str, clock: PmeClock) -> None:
         """Bring the arm (and the torso, unless the other hand holds an item the torso carries) back
@@ -617,7 +624,8 @@ class ExecutorActor(Actor):
         feedback = FeedbackParams(float(self.params["replan_threshold_m"]), int(self.params["max_replans"]),
                                   float(self.params["feedback_period_s"]))
         back = float(self.params["pregrasp_m"])
-        centre = await self._item(a.item, clock)
+        centre = standing_on(await self._item(a.item, clock), item, self.world.supports[a.support].top_z,
+                             float(self.params["standing_within_m"]))
         grasp = side_grasp(centre, item, side, self._viewer_xy())
         # stand off along the approach: a hand 1.5 cm too deep, low or aside pushed the bottle over
         # (sim trials), one 1.5 cm short of the centre held it; tool +z points back along the approach
@@ -635,7 +643,7 @@ class ExecutorActor(Actor):
         # the fingers closing beside it
         latest = self._latest(a.item)
         if latest is not None:
-            now = np.asarray(latest.pose.position, dtype=float)
+            now = self._standing(a, latest)
             if retarget(centre, now, float(self.params["retarget_above_m"]), 2 * feedback.threshold_m):
                 self.log.info("pregrasp_retarget", item=a.item, moved_m=round(float(np.linalg.norm(now - centre)), 3))
                 centre, pre = now, pregrasp(now)

@@ -21,6 +21,7 @@ from domain.execution.geometry import (
     lifted,
     nominal_hold,
     side_grasp,
+    standing_on,
     translated,
 )
 from domain.execution.pouring import bottle_placement, cup_spot, tilted_top, upright_hold_tool
@@ -48,6 +49,7 @@ __all__ = [
     "parse_action",
     "retarget",
     "side_grasp",
+    "standing_on",
     "target_moved",
     "translated",
     "bottle_placement",

@@ -106,3 +106,18 @@ def translated(tool: np.ndarray, delta: np.ndarray) -> np.ndarray:
 def hold_offset(tool: np.ndarray, item_center: np.ndarray) -> np.ndarray:
     """The held item's centre minus the tool point [m] (world axes), for moving the item by moving the hand."""
     return _check_point(item_center, "item_center") - np.asarray(tool, dtype=float)[:3, 3]
+
+
+def standing_on(item_center: np.ndarray, item: ItemGeometry, top_z_m: float, tolerance_m: float) -> np.ndarray:
+    """The centre [m] of an upright item standing on a support whose top is at `top_z_m` [m]: the
+    tracked centre with its height set from the support (top + half height) when it is within
+    `tolerance_m` [m] of that; else the tracked centre unchanged (the item is not standing there).
+    The tracker's height of an item half hidden by a hand sank 2.5 cm at times, and the grasp then
+    went that much too low."""
+    centre = _check_point(item_center, "item_center").copy()
+    if not (math.isfinite(top_z_m) and math.isfinite(tolerance_m) and tolerance_m >= 0):
+        raise ExecutionError(f"top_z_m must be finite and tolerance_m >= 0, got {top_z_m}, {tolerance_m}")
+    standing_z = top_z_m + item.half_height_m
+    if abs(float(centre[2]) - standing_z) <= tolerance_m:
+        centre[2] = standing_z
+    return centre

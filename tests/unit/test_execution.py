@@ -26,6 +26,7 @@ from domain.execution import (
     parse_action,
     retarget,
     side_grasp,
+    standing_on,
     target_moved,
     tilted_top,
     upright_hold_tool,
@@ -244,3 +245,14 @@ def test_a_heading_needs_a_real_orientation() -> None:
         heading_axes(np.array([0.0, 0.0, 0.0, 0.0]))
     with pytest.raises(ExecutionError, match="no heading"):
         heading_axes(np.array([0.0, np.sin(np.pi / 4), 0.0, np.cos(np.pi / 4)]))  # pitched 90 deg
+
+
+@given(dz=st.floats(-0.1, 0.1))
+def test_an_item_standing_on_a_support_has_its_height_from_the_support(dz: float) -> None:
+    bottle = ITEMS["plastic_bottle"]
+    tracked = np.array([0.5, 0.22, 0.72 + bottle.half_height_m + dz])
+    out = standing_on(tracked, bottle, 0.72, 0.04)
+    assert np.allclose(out[:2], tracked[:2])
+    assert math.isclose(out[2], 0.82 if abs(dz) <= 0.04 else tracked[2], abs_tol=1e-12)
+    with pytest.raises(ExecutionError, match="tolerance_m"):
+        standing_on(tracked, bottle, 0.72, -1.0)
