@@ -253,6 +253,7 @@ def test_an_item_standing_on_a_support_has_its_height_from_the_support(dz: float
     tracked = np.array([0.5, 0.22, 0.72 + bottle.half_height_m + dz])
     out = standing_on(tracked, bottle, 0.72, 0.04)
     assert np.allclose(out[:2], tracked[:2])
-    assert math.isclose(out[2], 0.82 if abs(dz) <= 0.04 else tracked[2], abs_tol=1e-12)
+    standing = 0.72 + bottle.half_height_m
+    assert math.isclose(out[2], standing if abs(tracked[2] - standing) <= 0.04 else tracked[2], abs_tol=1e-12)
     with pytest.raises(ExecutionError, match="tolerance_m"):
         standing_on(tracked, bottle, 0.72, -1.0)
