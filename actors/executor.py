@@ -547,7 +547,7 @@ class ExecutorActor(Actor):
             latest = self._latest(a.item)
             if latest is None:
                 continue
-            now = self._standing(a, latest)
+            now = self._standing(a, latest.pose.position)
             if target_moved(centre, now, feedback, replans):
                 self.log.info("replan_reach", item=a.item, stage=stage, moved_m=round(float(np.linalg.norm(now - centre)), 3),
                               replans=replans + 1)
@@ -565,10 +565,10 @@ class ExecutorActor(Actor):
         await self._wait_until(ends + float(self.params["settle_s"]), clock)
         return target, centre, replans
 
-    def _standing(self, a: ReachGrasp, pose: ObjectPose) -> np.ndarray:
-        """The tracked centre of the item to grasp, its height from the support it stands on."""
-        return standing_on(np.asarray(pose.pose.position, dtype=float), ITEMS[a.item],
-                           self.world.supports[a.support].top_z, float(self.params["standing_within_m"]))
+    def _standing(self, a: ReachGrasp, position: np.ndarray) -> np.ndarray:
+        """A tracked centre [m] of the item to grasp, its height from the support it stands on."""
+        return standing_on(np.asarray(position, dtype=float), ITEMS[a.item], self.world.supports[a.support].top_z,
+                           float(self.params["standing_within_m"]))
 
     async def _go_home(self, side: str, clock: PmeClock) -> None:
         """Bring the arm (and the torso, unless the other hand holds an item the torso carries) back
@@ -624,8 +624,7 @@ class ExecutorActor(Actor):
         feedback = FeedbackParams(float(self.params["replan_threshold_m"]), int(self.params["max_replans"]),
                                   float(self.params["feedback_period_s"]))
         back = float(self.params["pregrasp_m"])
-        centre = standing_on(await self._item(a.item, clock), item, self.world.supports[a.support].top_z,
-                             float(self.params["standing_within_m"]))
+        centre = self._standing(a, await self._item(a.item, clock))
         grasp = side_grasp(centre, item, side, self._viewer_xy())
         # stand off along the approach: a hand 1.5 cm too deep, low or aside pushed the bottle over
         # (sim trials), one 1.5 cm short of the centre held it; tool +z points back along the approach
@@ -643,7 +642,7 @@ class ExecutorActor(Actor):
         # the fingers closing beside it
         latest = self._latest(a.item)
         if latest is not None:
-            now = self._standing(a, latest)
+            now = self._standing(a, latest.pose.position)
             if retarget(centre, now, float(self.params["retarget_above_m"]), 2 * feedback.threshold_m):
                 self.log.info("pregrasp_retarget", item=a.item, moved_m=round(float(np.linalg.norm(now - centre)), 3))
                 centre, pre = now, pregrasp(now)

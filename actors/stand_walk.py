@@ -22,7 +22,7 @@ from domain.execution.stand import (
     feet_pose,
     levelled,
     squared_up,
-    stance_soles,
+    stance_steps,
     stand_pose,
 )
 from domain.footstep.successors import SuccessorSet
@@ -173,15 +173,12 @@ class StandWalk:
         """Step both feet to the stand stance when their midpoint is off the stand pose; returns the
         steps taken (0 or 2)."""
         soles, sole_z = self._soles()
-        feet = feet_pose(soles)
-        if arrived(feet, goal, p.stance_tolerance_m, p.stance_tolerance_rad):
+        steps = stance_steps(soles, goal, p.stance_width_m, sole_z, p.stance_tolerance_m, p.stance_tolerance_rad)
+        if not steps:
             return 0
-        stance = stance_soles(goal, p.stance_width_m, sole_z)
-        far = {side: float(np.hypot(*(stance[side][:2, 3] - soles[side][:2]))) for side in stance}
-        order = sorted(stance, key=lambda side: -far[side])  # the foot further off steps first
-        self._log("stance_adjusted", feet_mid=np.round(feet, 3).tolist(),  # type: ignore[attr-defined]
-                  goal=np.round(goal, 3).tolist(), first=order[0])
-        await self._walk(tuple(StepTarget(side=side, pose=stance[side]) for side in order), "stance", p, execution)
+        self._log("stance_adjusted", feet_mid=np.round(feet_pose(soles), 3).tolist(),  # type: ignore[attr-defined]
+                  goal=np.round(goal, 3).tolist(), first=steps[0][0])
+        await self._walk(tuple(StepTarget(side=side, pose=pose) for side, pose in steps), "stance", p, execution)
         return 2
 
     async def walk_to(self, support: SupportSurface, p: StandWalkParams, perception: Callable[[], object],

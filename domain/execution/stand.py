@@ -98,3 +98,15 @@ def squared_up(soles: dict[str, np.ndarray], width_m: float, sole_z_m: float,
     to_rear_side = np.array([-math.sin(f[2]), math.cos(f[2])]) * (1.0 if rear == "left" else -1.0)
     centre = f[:2] + (width_m / 2.0) * to_rear_side
     return rear, stance_soles(np.array([centre[0], centre[1], f[2]]), width_m, sole_z_m)[rear], ahead
+
+
+def stance_steps(soles: dict[str, np.ndarray], goal: np.ndarray, width_m: float, sole_z_m: float,
+                 tolerance_m: float, tolerance_rad: float) -> list[tuple[str, np.ndarray]]:
+    """The steps (side, sole pose 4 x 4 [m]) that put feet standing at planar sole poses `soles`
+    into the stand stance at `goal` (`stance_soles`), the foot further off first; none when the
+    feet's pose (`feet_pose`) is within the tolerances [m], [rad] of the goal already."""
+    if arrived(feet_pose(soles), goal, tolerance_m, tolerance_rad):
+        return []
+    stance = stance_soles(goal, width_m, sole_z_m)
+    far = {side: float(np.hypot(*(stance[side][:2, 3] - np.asarray(soles[side], dtype=float)[:2]))) for side in stance}
+    return [(side, stance[side]) for side in sorted(stance, key=lambda side: -far[side])]

@@ -19,6 +19,7 @@ from domain.execution.stand import (
     levelled,
     squared_up,
     stance_soles,
+    stance_steps,
     stand_pose,
 )
 from domain.footstep.successors import SuccessorSet
@@ -143,3 +144,15 @@ def test_a_staggered_stance_is_squared_up_by_the_rear_foot(x: float, y: float, y
     assert math.isclose(float(np.linalg.norm(target[:2, 3] - front_xy)), width, rel_tol=1e-9)
     side = 1.0 if rear == "left" else -1.0
     assert (target[:2, 3] - front_xy) @ to_left * side > 0  # on its own side
+
+
+@given(dx=st.floats(-0.1, 0.1), dy=st.floats(-0.1, 0.1))
+def test_stance_steps_move_the_foot_further_off_first_and_none_at_the_goal(dx: float, dy: float) -> None:
+    goal = np.array([-0.05, 0.0, 0.0])
+    soles = {"left": np.array([-0.05 + dx, 0.085 + dy, 0.0]), "right": np.array([-0.05, -0.085, 0.0])}
+    steps = stance_steps(soles, goal, 0.17, 0.0, 0.012, 0.03)
+    if math.hypot(dx, dy) / 2 <= 0.012:
+        assert steps == []
+        return
+    assert [side for side, _ in steps] == ["left", "right"]  # the left foot is the one off
+    assert np.allclose(steps[0][1][:2, 3], [-0.05, 0.085]) and np.allclose(steps[1][1][:2, 3], [-0.05, -0.085])
