@@ -118,6 +118,7 @@ class ExecutorActor(Actor):
         "settle_lift_m": 0.02,
         "withdraw_m": 0.10,
         "pregrasp_m": 0.10,
+        "pregrasp_accept_m": 0.01,
         "corrections": 2,
         "correct_below_m": 0.015,
         "grasp_standoff_m": {"plastic_bottle": 0.012, "cup": 0.012},
@@ -521,10 +522,11 @@ class ExecutorActor(Actor):
         return np.asarray(self.base.pose.position[:2], dtype=float)
 
     async def _follow(self, a: ReachGrasp, side: str, target_of, stage: str, clock: PmeClock,
-                      feedback: FeedbackParams, centre: np.ndarray, replans: int) -> tuple[np.ndarray, np.ndarray, int]:
+                      feedback: FeedbackParams, centre: np.ndarray, replans: int,
+                      **extra: Any) -> tuple[np.ndarray, np.ndarray, int]:
         """Approach `target_of(centre)` and follow the tracked item while moving: re-plan from the
         latest tracked pose when it moved beyond the threshold. Returns the target reached for,
-        the item centre it was planned for, and the re-plans done."""
+        the item centre it was planned for, and the re-plans done. `extra` goes to every IK call."""
         target = target_of(centre)
         # straight, else through joint space: to the pre-grasp pose the straight line is often
         # blocked by the body or the other arm; the last 10 cm straight in stalled 4.5 mm short of
@@ -532,13 +534,13 @@ class ExecutorActor(Actor):
         # nearly straight too)
         kinds = ("approach", "reach")
         try:
-            plan = await self._plan(side, kinds, target, clock)
+            plan = await self._plan(side, kinds, target, clock, **extra)
         except ActionFailed as exc:
             if stage != "pregrasp":
                 raise
             self.log.info("approach_from_home", item=a.item, reason=str(exc))
             await self._go_home(side, clock)  # from where the arm is every way passes the body
-            plan = await self._plan(side, kinds, target, clock)
+            plan = await self._plan(side, kinds, target, clock, **extra)
         with clock.phase("execution"):
             ends = await self._send(plan, f"{stage}-{a.item}")
         while self._sim_time() < ends:
@@ -554,7 +556,7 @@ class ExecutorActor(Actor):
                 moved = translated(target, now - centre)  # the same grasp, moved with the item
                 replans += 1
                 try:
-                    plan = await self._plan(side, kinds, moved, clock)
+                    plan = await self._plan(side, kinds, moved, clock, **extra)
                 except ActionFailed as exc:  # keep going where it was going; the next look may do
                     self.log.info("replan_refused", item=a.item, stage=stage, reason=str(exc))
                     continue
@@ -635,8 +637,11 @@ class ExecutorActor(Actor):
             g = translated(grasp, c + offset - grasp[:3, 3])
             return translated(g, g[:3, 2] * back)  # tool +z points back along the approach
 
-        # stage 1: to the pre-grasp pose; the hand lands a few cm off (the walker balances with its legs)
-        pre, centre, replans = await self._follow(a, side, pregrasp, "pregrasp", clock, feedback, centre, 0)
+        # stage 1: to the pre-grasp pose; the hand lands a few cm off (the walker balances with its
+        # legs), so a plan a few mm short is taken (one stalled 3.4 mm short of the IK's 3 mm and the
+        # reach began with a trip home)
+        pre, centre, replans = await self._follow(a, side, pregrasp, "pregrasp", clock, feedback, centre, 0,
+                                                  accept_position_m=float(self.params["pregrasp_accept_m"]))
         # what moved less than the re-plan threshold since the last re-plan (the end of a slide) is
         # taken up here, while the hand is still clear of the item: a slid bottle's last 2.8 cm left
         # the fingers closing beside it

@@ -65,12 +65,13 @@ async def test_stop_halts_the_reaching_arm_at_once_and_reports_stopped(router: B
     router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=1, name="reach_grasp", args=("rarm", "cup", "table")))
     running = await next_status(statuses, 1, ("running",))
     assert running.name == "reach_grasp"
-    await asyncio.sleep(1.2)  # the arm is on its way to the pre-grasp pose
-    t0, before = await arm_positions(joints)
-    await asyncio.sleep(0.2)
-    t1, moving = await arm_positions(joints)
-    speed = float(np.max(np.abs(moving - before)) / max(t1 - t0, 1e-3))
-    assert speed > 0.05, f"the arm was not moving before the stop ({speed:.3f} rad/s)"
+    speed = 0.0
+    async with asyncio.timeout(20):  # the arm sets off for the pre-grasp pose once its motion is planned
+        while speed <= 0.05:
+            t0, before = await arm_positions(joints)
+            await asyncio.sleep(0.2)
+            t1, moving = await arm_positions(joints)
+            speed = float(np.max(np.abs(moving - before)) / max(t1 - t0, 1e-3))
     sent = time.monotonic()
     router.put("exec/stop", StopCommand(stamp=wall_stamp(), reason="test: on-condition violated"))
     stopped = await next_status(statuses, 1, ("stopped", "succeeded", "failed"), timeout=10)
