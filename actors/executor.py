@@ -780,7 +780,10 @@ class ExecutorActor(Actor):
             try:
                 tool = bottle_placement(spot, self._shoulder(pour_side), *bottle_grasp, source, target, side, tilt,
                                         clearance, pivot_up)
-                plan = await self._plan(pour_side, "reach", tool, clock, obstacles=True)
+                # the cup goes under where the bottle ends, so a placement a little short serves: all
+                # five spots were once refused 8-13 mm short, and the same pour dispatched again passed
+                plan = await self._plan(pour_side, "reach", tool, clock, obstacles=True,
+                                        accept_position_m=float(self.params["pour_accept_m"]))
                 await self._move(plan, f"pour-bottle-{a.from_item}-{k}", clock)
                 # the cup under the top of the bottle where the hand has it now
                 bottle = self._held(a.from_item, pour_side)
