@@ -136,7 +136,13 @@ class IkActor(Actor):
                           overrides={k: v for k, v in request.params.items() if k in OVERRIDES},
                           closest_pair=list(getattr(last, "closest_pair", ())),
                           closest_held=list(getattr(last, "closest_held", ())),
-                          closest_obstacle=list(getattr(last, "closest_obstacle", ())))
+                          closest_obstacle=list(getattr(last, "closest_obstacle", ())),
+                          # enough to solve the same problem again offline
+                          q_init=[round(float(v), 5) for v in q_init],
+                          target_orientation=[round(float(v), 5) for v in request.target.orientation],
+                          held_in_tool={h.name: [h.arm, *(round(float(v), 5) for v in (*h.in_tool.position, *h.in_tool.orientation))]
+                                        for h in request.held},
+                          params=dict(request.params))
         return ArmMotionPlan(
             stamp=wall_stamp(), feasible=plan.feasible, reason=(str(plan.reason.value) if plan.reason else "") +
             (f": {plan.message}" if plan.message else ""),

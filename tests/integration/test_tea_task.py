@@ -40,6 +40,7 @@ from domain.messages import (
     DisturbanceAck,
     Goal,
     JointState,
+    PoseStamped,
     SimTruth,
     StatusRequest,
     SupervisorStatus,
@@ -175,8 +176,28 @@ async def wait_tracked(symbols: Subscription, timeout: float = 60.0) -> SymbolSt
                 return state
 
 
+async def trace_truth(router: Bus, path: Path, period_s: float = 0.5) -> None:
+    """Write the sim's true base and item poses beside the odometry, every `period_s`, one JSON
+    object per line to `path` (kept with the actors' logs: what a failed run's logs cannot say)."""
+    truths = router.subscribe("sim/truth/world", latest_only=True)
+    odometry = router.subscribe("state/odometry", latest_only=True)
+    with path.open("a") as out:
+        while True:
+            truth = (await truths.get()).decode(SimTruth)
+            odom = (await odometry.get()).decode(PoseStamped)
+            out.write(json.dumps({"t": round(truth.stamp.robot_time_s, 2),
+                                  "base": np.round(truth.base.position, 4).tolist(),
+                                  "odometry": np.round(odom.pose.position, 4).tolist(),
+                                  **{name: np.round(p.position, 4).tolist() for name, p in truth.objects.items()},
+                                  "contacts": [c for c in truth.contacts if any(n in c for n in truth.objects)]}) + "\n")
+            out.flush()
+            await asyncio.sleep(period_s)
+
+
 async def run_task(router: Bus, statuses: Subscription, commands: Subscription, actions: Subscription,
-                   on_action=None) -> tuple[TaskStatus, list[str], list[ActionStatus], list[TaskStatus]]:  # type: ignore[no-untyped-def]
+                   on_action=None, trace: Path | None = None,  # type: ignore[no-untyped-def]
+                   ) -> tuple[TaskStatus, list[str], list[ActionStatus], list[TaskStatus]]:
+    """Give the tea goal and follow the task to its end; `trace`: a file for `trace_truth`."""
     router.put("task/goal", Goal(stamp=wall_stamp(), goal_id="tea", pddl="(poured cup)"))
     executed: list[str] = []
     reports: list[ActionStatus] = []
@@ -197,6 +218,8 @@ async def run_task(router: Bus, statuses: Subscription, commands: Subscription, 
             reports.append((await actions.get()).decode(ActionStatus))
 
     tasks = [asyncio.ensure_future(collect_commands()), asyncio.ensure_future(collect_actions())]
+    if trace is not None:
+        tasks.append(asyncio.ensure_future(trace_truth(router, trace)))
     try:
         async with asyncio.timeout(TASK_TIMEOUT_S):
             while final is None:
@@ -233,7 +256,8 @@ async def test_tea_task_walks_to_the_table_and_pours_with_the_thesis_plan(router
     await start_tea(router, actors, walk=True)  # 1 m back: the items are tracked once the robot stands at the table
     start = (await truths.get()).decode(SimTruth).base.position
     started = time.monotonic()
-    final, executed, reports, history = await run_task(router, subs["status"], subs["command"], subs["action"])
+    final, executed, reports, history = await run_task(router, subs["status"], subs["command"], subs["action"],
+                                                       trace=actors.log_dir / "truth.jsonl")
     print(json.dumps({"total_s": round(time.monotonic() - started, 1), "actions": timeline(reports)}, indent=1))
     assert final.state == "succeeded", (f"task {final.state}: {final.detail}; executed {executed}; "
                                         f"replans {[s.replan_cause for s in history if s.replan_cause]}")
@@ -266,7 +290,7 @@ async def test_bottle_slid_during_reach_is_followed_without_replanning(router: B
             slid.append(time.monotonic())
 
     final, executed, reports, history = await run_task(router, subs["status"], subs["command"], subs["action"],
-                                                       on_action=slide_bottle)
+                                                       on_action=slide_bottle, trace=actors.log_dir / "truth.jsonl")
     print(json.dumps({"actions": timeline(reports)}, indent=1))
     assert slid, "the bottle was never slid"
     assert final.state == "succeeded", (f"task {final.state}: {final.detail}; executed {executed}")
@@ -308,7 +332,8 @@ async def test_bottle_lifted_during_reach_stops_the_arm_waits_and_completes_once
             while not predicate():
                 await asyncio.sleep(0.02)
 
-    collectors = [asyncio.ensure_future(collect_commands()), asyncio.ensure_future(collect_statuses())]
+    collectors = [asyncio.ensure_future(collect_commands()), asyncio.ensure_future(collect_statuses()),
+                  asyncio.ensure_future(trace_truth(router, actors.log_dir / "truth.jsonl"))]
     router.put("task/goal", Goal(stamp=wall_stamp(), goal_id="tea", pddl="(poured cup)"))
     try:
         reach, item = "reach_grasp larm plastic_bottle table", "plastic_bottle"
@@ -406,7 +431,7 @@ async def test_executor_killed_mid_task_is_restarted_and_the_task_completes(endp
                     killed.append(pid)
 
             final, executed, reports, history = await run_task(bus, subs["status"], subs["command"], subs["action"],
-                                                               on_action=kill_executor)
+                                                               on_action=kill_executor, trace=tmp_path / "truth.jsonl")
             print(json.dumps({"actions": timeline(reports), "task": [(s.state, s.detail) for s in history]}, indent=1))
             assert killed, "the executor was never killed"
             executor = {a.name: a for a in (await supervisor_status(bus)).actors}["executor"]
