@@ -53,7 +53,7 @@ from domain.robot.model import load_talos
 PLAN_SERVICE = K.RPC.format(service="ik/plan")
 OVERRIDES = ("n_collision", "n_traj", "n_max", "margin_m", "time_limit_s", "torso_weight", "move_torso",
              "hold_other_hand", "com_mode",
-             "upright_base", "max_base_shift_m", "accept_position_m", "accept_rotation_rad")
+             "upright_base", "max_base_shift_m", "accept_position_m", "accept_rotation_rad", "restarts")
 """IkParams fields a request may set for itself (docs/ik.md)."""
 
 
@@ -61,7 +61,7 @@ class IkActor(Actor):
     """Serves ArmMotionRequest → ArmMotionPlan from the latest joint state and odometry."""
 
     DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {"n_collision": 30, "n_traj": 10, "speed": 0.5, "com_mode": "hold",
-                                                "upright_base": True, "max_base_shift_m": 0.06}
+                                                "upright_base": True, "max_base_shift_m": 0.06, "restarts": 2}
 
     async def setup(self) -> None:
         self.robot = await self.run_blocking(load_talos)
@@ -90,7 +90,8 @@ class IkActor(Actor):
         self.base = base
 
     def _ik_params(self, overrides: dict[str, Any]) -> IkParams:
-        values = {k: self.params[k] for k in ("n_collision", "n_traj", "com_mode", "upright_base", "max_base_shift_m")}
+        values = {k: self.params[k] for k in ("n_collision", "n_traj", "com_mode", "upright_base", "max_base_shift_m",
+                                              "restarts")}
         values.update({k: v for k, v in overrides.items() if k in OVERRIDES})
         try:
             return IkParams(**values)

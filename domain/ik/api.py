@@ -340,9 +340,39 @@ def _clip_to_limits(ik: IkModel, q_red: np.ndarray) -> np.ndarray:
     return q
 
 
+RESTARTABLE = frozenset((Infeasibility.UNREACHABLE, Infeasibility.TARGET_IN_COLLISION, Infeasibility.SELF_COLLISION,
+                         Infeasibility.OBSTACLE_COLLISION, Infeasibility.BALANCE))
+"""Reasons a nearby start may not have (IkParams.restarts); bad input and time are not."""
+
+
+def _with_restarts(problem, params: IkParams, once):  # type: ignore[no-untyped-def]
+    """`once(problem, params)`, then (IkParams.restarts) again from perturbed upper-body starts
+    while infeasible for a RESTARTABLE reason; compute_time_s covers every try."""
+    first = once(problem, params)
+    if first.feasible or params.restarts == 0 or first.reason not in RESTARTABLE:
+        return first
+    full = solver().ik.full
+    upper = [int(full.joints[full.getJointId(n)].idx_q)
+             for n in (*talos.TORSO_JOINTS, *talos.ARM_JOINTS["left"], *talos.ARM_JOINTS["right"])]
+    q0 = np.asarray(problem.q_init, dtype=float)
+    spent = first.compute_time_s
+    for k in range(1, params.restarts + 1):
+        q = q0.copy()
+        q[upper] = np.clip(q[upper] + np.random.default_rng(k).normal(0.0, params.restart_noise_rad, len(upper)),
+                           full.lowerPositionLimit[upper], full.upperPositionLimit[upper])
+        retry = once(replace(problem, q_init=q), params)
+        spent += retry.compute_time_s
+        if retry.feasible:
+            return replace(retry, compute_time_s=spent)
+    return replace(first, compute_time_s=spent)
+
+
 def solve_reach(problem: ReachProblem, params: IkParams | None = None) -> IkResult:
     """Whole-body IK for one hand pose from the robot state `problem.q_init`; never raises for bad input."""
-    params = params or IkParams()
+    return _with_restarts(problem, params or IkParams(), _solve_reach_once)
+
+
+def _solve_reach_once(problem: ReachProblem, params: IkParams) -> IkResult:
     s = solver()
     started = time.perf_counter()
     try:
@@ -367,7 +397,10 @@ def solve_reach(problem: ReachProblem, params: IkParams | None = None) -> IkResu
 
 def solve_trajectory(problem: TrajectoryProblem, params: IkParams | None = None) -> TrajectoryResult:
     """IK for N_traj = params.n_traj waypoints along `problem.path`, each warm-started from the last."""
-    params = params or IkParams()
+    return _with_restarts(problem, params or IkParams(), _solve_trajectory_once)
+
+
+def _solve_trajectory_once(problem: TrajectoryProblem, params: IkParams) -> TrajectoryResult:
     s = solver()
     started = time.perf_counter()
     empty = np.zeros((0, 4, 4))

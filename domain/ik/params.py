@@ -54,6 +54,14 @@ class IkParams:
         walking controller that balances with its legs does: a plan that rolls or turns the pelvis
         is not the motion such a robot makes (in the sim, pelvis turns of 4-8 deg in the plan put the
         hand 3-7 cm off). Off by default (the thesis's free whole-body IK).
+    restarts: when an answer is infeasible for a reason its start can cause (unreachable, in
+        collision, off balance; not bad input or time), solve again up to this many times from
+        starts whose torso and arm joints are moved by seeded normal draws of `restart_noise_rad`;
+        the first feasible answer is given, else the first answer. Long reaches among held items
+        stall in local minima: of 12 starts within 2e-4 rad of one refused in the sim, 9 were
+        feasible [-].
+    restart_noise_rad: standard deviation of those draws [rad]; the same request gives the same
+        answer (draw k is seeded with k).
     """
 
     n_collision: int = 30
@@ -82,8 +90,14 @@ class IkParams:
     move_torso: bool = True
     hold_other_hand: bool = False
     upright_base: bool = False
+    restarts: int = 0
+    restart_noise_rad: float = 0.002
 
     def __post_init__(self) -> None:
+        if not 0 <= self.restarts <= 20:
+            raise IkInputError(f"IkParams.restarts must be in [0, 20], got {self.restarts}")
+        if not (math.isfinite(self.restart_noise_rad) and 0 < self.restart_noise_rad <= 0.1):
+            raise IkInputError(f"IkParams.restart_noise_rad must be in (0, 0.1] rad, got {self.restart_noise_rad}")
         if self.n_collision < 0:
             raise IkInputError(f"IkParams.n_collision must be >= 0, got {self.n_collision}")
         if self.n_traj < 2:
