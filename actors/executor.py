@@ -139,6 +139,7 @@ class ExecutorActor(Actor):
         "speed": 0.5,
         "holding_speed": 0.3,
         "settle_s": 0.3,
+        "lift_fallback_m": [0.1, 0.05],
         "perception_timeout_s": 5.0,
         "tracked_within_s": 1.5,
         "fresh_s": 1.0,
@@ -479,7 +480,9 @@ class ExecutorActor(Actor):
         with clock.phase("planning"):
             plan = await self.request(IK_PLAN, ArmMotionRequest(
                 stamp=wall_stamp(), arm=side, kind=kind, target=_pose_msg(target),
-                params={"speed": float(self.params["holding_speed" if side in self.holding.values() else "speed"]),
+                # slower while any hand holds an item: the other arm moves too when it keeps its hand
+                # still (hold_other_hand), and a cup slipped out of it during the other arm's reach
+                params={"speed": float(self.params["holding_speed" if self.holding else "speed"]),
                         **extra}, held=self._held_shapes(), obstacles=self._obstacles() if obstacles else ()),
                 timeout=float(self.params["ik_timeout_s"]), expected=ArmMotionPlan)
         self.log.info("ik_plan", side=side, kind=kind, feasible=plan.feasible, residual_m=round(plan.residual_m, 4),
@@ -702,9 +705,16 @@ class ExecutorActor(Actor):
     async def _pick(self, a: Pick, clock: PmeClock) -> str:
         side = ARM_SIDES[a.arm]
         self.picked_from[a.item] = self._held(a.item, side)
-        plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["lift_m"])), clock)
-        await self._move(plan, f"pick-{a.item}", clock)
-        return f"lifted {a.item} by {self.params['lift_m']} m"
+        refused: list[str] = []
+        for height in (float(self.params["lift_m"]), *(float(h) for h in self.params["lift_fallback_m"])):
+            try:
+                plan = await self._plan(side, "reach", lifted(self._tool(side), height), clock)
+            except ActionFailed as exc:  # a body bent far over (torso and elbow at their limits) lifts less
+                refused.append(f"{height} m: {exc}")
+                continue
+            await self._move(plan, f"pick-{a.item}", clock)
+            return f"lifted {a.item} by {height} m"
+        raise ActionFailed(f"no lift of {a.item} was feasible: {'; '.join(refused)}")
 
     async def _reach_put(self, a: ReachPut, clock: PmeClock) -> str:
         side, item = ARM_SIDES[a.arm], ITEMS[a.item]
