@@ -1,5 +1,6 @@
-"""Servo sag compensation: leg joint torques from gravity and the measured foot wrenches, fed
-forward through the position interface as q_des += tau / kp.
+"""Servo sag compensation: leg joint torques from gravity and the measured foot wrenches, and the
+torso and arm joints' gravity torques, fed forward through the position interface as
+q_des += tau / kp.
 
 Position servos of stiffness kp sag by tau / kp under load (about 0.03 rad at a loaded knee with
 kp = 3000 N m/rad), which moves the real CoM away from the commanded one. The static torque each
@@ -25,6 +26,14 @@ class SagCompensation:
         self.sole_ids = {s: robot.frame_id(talos.SOLE_FRAMES[s]) for s in ("left", "right")}
         self.leg_v = {s: np.array([robot.v_index(j) for j in talos.LEG_JOINTS[s]]) for s in ("left", "right")}
         self.zero_v = np.zeros(self.model.nv)
+        self.upper_v = np.array([robot.v_index(j) for j in (*talos.TORSO_JOINTS, *talos.ARM_JOINTS["left"],
+                                                            *talos.ARM_JOINTS["right"])])
+
+    def upper_torques(self, q_full: np.ndarray) -> np.ndarray:
+        """Gravity torques [N m] of the torso and arm joints (talos.TORSO_JOINTS, then the left and
+        the right ARM_JOINTS) at configuration q_full: what their servos must hold. A servo of
+        stiffness kp sags by tau / kp (an arm reaching forward: ~0.02 rad at the shoulder, kp 1500)."""
+        return pin.computeGeneralizedGravity(self.model, self.data, q_full)[self.upper_v].copy()
 
     def leg_torques(self, q_full: np.ndarray, wrenches_local: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, np.ndarray]:
         """Torques (6,) per leg for configuration q_full and ground wrenches on each sole,

@@ -23,7 +23,9 @@ class WalkingParams:
     (CoM shift towards the measured ZMP error); servo_damping_s [s]: leg joint velocity damping
     emulated through the position targets, kd / kp (q_des -= ratio * (dq - dq_des));
     sag_compensation [-]: share of the static leg torques fed forward as tau / servo_kp_leg
-    [N m/rad] (the leg servos' stiffness); landing_correction: after each landing the stance
+    [N m/rad] (the leg servos' stiffness), and of the torso and arm gravity torques as tau /
+    servo_kp_torso, servo_kp_arm [N m/rad] (without it every re-plan from the measured, sagged
+    posture lowered a held cup by another 1-2 cm: it ended on the table); landing_correction: after each landing the stance
     foot's target moves to where odometry found it, and the next swing of that foot lands on the
     planned pose again, so landing errors do not accumulate (the heading fully, the position
     scaled by landing_correction_gain [-]); tilt_accept_rad [rad]: (experimental, off by default) a sole landing more
@@ -51,6 +53,8 @@ class WalkingParams:
     servo_damping_s: float = 0.02
     sag_compensation: float = 1.0
     servo_kp_leg: float = 3000.0
+    servo_kp_torso: float = 3000.0
+    servo_kp_arm: float = 1500.0
     landing_correction: bool = True
     landing_correction_gain: float = 1.0
     tilt_accept_rad: float = 1.0
