@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 from sim.errors import BadCommand
@@ -74,6 +75,9 @@ class WalkingParams:
             raise BadCommand(f"pg_dt_s must be in [1, 20] ms, got {self.pg_dt_s}")
         if not 0.5 <= self.preview_s <= 4.0:
             raise BadCommand(f"preview_s must be in [0.5, 4] s, got {self.preview_s}")
+        for name in ("servo_kp_leg", "servo_kp_torso", "servo_kp_arm"):
+            if not (math.isfinite(getattr(self, name)) and getattr(self, name) > 0):
+                raise BadCommand(f"{name} must be a finite stiffness > 0 N m/rad, got {getattr(self, name)}")
         for name in ("start_transfer_s", "final_transfer_s"):
             if not 0.1 <= getattr(self, name) <= 10.0:
                 raise BadCommand(f"{name} must be in [0.1, 10] s, got {getattr(self, name)}")

@@ -209,3 +209,26 @@ def test_params_switched_at_run_time_then_stairs():
     assert not fell
     singles = [e for e in ctrl.phase_log if e.kind == SINGLE]
     assert len(singles) == 10
+
+
+@pytest.mark.parametrize("compensated", [True, False])
+def test_the_upper_body_settles_where_it_is_commanded_when_its_gravity_is_fed_forward(compensated: bool) -> None:
+    """Standing, the torso bent and the right arm reaching forward: with the gravity feed-forward
+    every torso and arm joint settles within 1 mrad of its command; without it (stiffness taken as
+    infinite) the torso's pitch and the elbow sag by several mrad."""
+    from sim.walking.params import WalkingParams
+
+    world = make_world(seed=0)
+    walker = attach(world, WalkingParams() if compensated else WalkingParams(servo_kp_torso=1e12, servo_kp_arm=1e12))
+    world.run(1.0)
+    joints = [*talos.TORSO_JOINTS, *talos.ARM_JOINTS["right"]]
+    target = np.array([0.2, 0.4, -0.6, -0.4, 0.3, -1.2, 0.0, 0.0, 0.0])
+    walker.move_joints(joints, target[None, :], times=np.array([2.0]))
+    world.run(4.0)
+    names = list(talos.ACTUATED_JOINTS)
+    q = world.proprio().q
+    error = np.array([q[names.index(j)] for j in joints]) - target
+    if compensated:
+        assert np.abs(error).max() < 1e-3, np.round(error * 1e3, 2)
+    else:
+        assert abs(error[1]) > 3e-3 and abs(error[5]) > 3e-3, np.round(error * 1e3, 2)  # torso pitch, elbow
