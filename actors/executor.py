@@ -141,6 +141,7 @@ class ExecutorActor(Actor):
         "settle_s": 0.3,
         "lift_fallback_m": [0.1, 0.05],
         "perception_timeout_s": 5.0,
+        "symbols_within_s": 1.5,
         "tracked_within_s": 1.5,
         "fresh_s": 1.0,
         "ik_timeout_s": 15.0,
@@ -308,6 +309,7 @@ class ExecutorActor(Actor):
 
     async def _run(self, action: SymbolicAction, clock: PmeClock, cmd: ActionCommand) -> str:
         await self._robot_state(clock)
+        await self._recover_holds(clock)
         if isinstance(action, ReachGrasp):
             return await self._reach_grasp(action, clock)
         if isinstance(action, Pick):
@@ -393,6 +395,21 @@ class ExecutorActor(Actor):
             return np.asarray(pose.pose.position, dtype=float) if pose is not None else self._last_known(item)
         tool = self._tool(side)
         return tool[:3, 3] + tool[:3, :3] @ offset
+
+    async def _recover_holds(self, clock: PmeClock) -> None:
+        """Before an action, take every grasp the grounded state knows of that this executor does
+        not (it was restarted): a restarted executor reached for the bottle without knowing the
+        other hand held the cup, did not keep that hand still, and the torso's turn swung the cup
+        60 cm and the robot fell. Waits up to `symbols_within_s` (the grounding's heartbeat is 1 s)
+        for the first grounded state; without one (no grounding runs) nothing is recovered."""
+        with clock.phase("perception"):
+            deadline = time.monotonic() + float(self.params["symbols_within_s"])
+            while not self.symbols and time.monotonic() < deadline:
+                await asyncio.sleep(0.05)
+        for item in self.world.items:
+            for side in ("left", "right"):
+                if item not in self.holding:
+                    self._recovered_hold(item, side)
 
     def _recovered_hold(self, item: str, side: str) -> np.ndarray | None:
         """After a restart the executor does not remember its grasps: when the grounded state says
