@@ -92,7 +92,7 @@ from domain.robot.model import load_talos
 IK_PLAN = K.RPC.format(service="ik/plan")
 TRACK = K.RPC.format(service="tracker/track")
 LEG_JOINTS = frozenset((*talos.LEG_JOINTS["left"], *talos.LEG_JOINTS["right"]))
-HOLD_JOINTS = (*talos.TORSO_JOINTS, *talos.ARM_JOINTS["left"], *talos.ARM_JOINTS["right"])
+HOLD_JOINTS = talos.UPPER_BODY_JOINTS
 
 
 class ActionFailed(Exception):

@@ -352,8 +352,7 @@ def _with_restarts(problem, params: IkParams, once):  # type: ignore[no-untyped-
     if first.feasible or params.restarts == 0 or first.reason not in RESTARTABLE:
         return first
     full = solver().ik.full
-    upper = [int(full.joints[full.getJointId(n)].idx_q)
-             for n in (*talos.TORSO_JOINTS, *talos.ARM_JOINTS["left"], *talos.ARM_JOINTS["right"])]
+    upper = [int(full.joints[full.getJointId(n)].idx_q) for n in talos.UPPER_BODY_JOINTS]
     q0 = np.asarray(problem.q_init, dtype=float)
     spent = first.compute_time_s
     for k in range(1, params.restarts + 1):

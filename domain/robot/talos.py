@@ -23,6 +23,8 @@ TORSO_JOINTS: tuple[str, ...] = ("torso_1_joint", "torso_2_joint")
 ARM_JOINTS: dict[str, tuple[str, ...]] = {
     side: tuple(f"arm_{side}_{i}_joint" for i in range(1, 8)) for side in ("left", "right")
 }
+UPPER_BODY_JOINTS: tuple[str, ...] = (*TORSO_JOINTS, *ARM_JOINTS["left"], *ARM_JOINTS["right"])
+"""The torso and both arms: the joints that carry the hands (and whose servos hold the upper body up)."""
 HEAD_JOINTS: tuple[str, ...] = ("head_1_joint", "head_2_joint")
 GRIPPER_JOINTS: dict[str, str] = {side: f"gripper_{side}_joint" for side in ("left", "right")}
 GRIPPER_OPEN_RAD = 0.0

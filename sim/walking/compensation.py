@@ -18,7 +18,7 @@ from domain.robot.model import RobotModel
 
 
 class SagCompensation:
-    """Leg joint torques [N m] for the current configuration and measured foot wrenches."""
+    """Static servo torques [N m]: the legs from gravity and the foot wrenches, the upper body from gravity."""
 
     def __init__(self, robot: RobotModel) -> None:
         self.model = robot.model
@@ -26,18 +26,14 @@ class SagCompensation:
         self.sole_ids = {s: robot.frame_id(talos.SOLE_FRAMES[s]) for s in ("left", "right")}
         self.leg_v = {s: np.array([robot.v_index(j) for j in talos.LEG_JOINTS[s]]) for s in ("left", "right")}
         self.zero_v = np.zeros(self.model.nv)
-        self.upper_v = np.array([robot.v_index(j) for j in (*talos.TORSO_JOINTS, *talos.ARM_JOINTS["left"],
-                                                            *talos.ARM_JOINTS["right"])])
+        self.upper_v = np.array([robot.v_index(j) for j in talos.UPPER_BODY_JOINTS])
 
-    def upper_torques(self, q_full: np.ndarray) -> np.ndarray:
-        """Gravity torques [N m] of the torso and arm joints (talos.TORSO_JOINTS, then the left and
-        the right ARM_JOINTS) at configuration q_full: what their servos must hold. A servo of
-        stiffness kp sags by tau / kp (an arm reaching forward: ~0.02 rad at the shoulder, kp 1500)."""
-        return pin.computeGeneralizedGravity(self.model, self.data, q_full)[self.upper_v].copy()
-
-    def leg_torques(self, q_full: np.ndarray, wrenches_local: dict[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, np.ndarray]:
-        """Torques (6,) per leg for configuration q_full and ground wrenches on each sole,
-        (force [N], torque about the sole origin [N m]) in the sole frame."""
+    def torques(self, q_full: np.ndarray, wrenches_local: dict[str, tuple[np.ndarray, np.ndarray]],
+                ) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        """The static torques [N m] the servos must hold at configuration q_full, from one gravity
+        evaluation: per leg (6,), given the ground wrenches on each sole (force [N], torque about
+        the sole origin [N m], sole frame); and of talos.UPPER_BODY_JOINTS, gravity only (a servo of
+        stiffness kp sags by tau / kp: an arm reaching forward ~0.02 rad at the shoulder, kp 1500)."""
         m, d = self.model, self.data
         g = pin.computeGeneralizedGravity(m, d, q_full)
         pin.computeJointJacobians(m, d, q_full)
@@ -51,4 +47,4 @@ class SagCompensation:
                 w = np.concatenate([force, torque])
                 tau -= (jac.T @ w)[self.leg_v[side]]
             out[side] = tau
-        return out
+        return out, g[self.upper_v].copy()

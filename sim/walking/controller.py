@@ -34,8 +34,8 @@ from sim.walking.stabilizer import LOAD_MIN_N, FootDamping, FootForce, foot_forc
 from sim.walking.swing import min_jerk, rotation_exp, rotation_log
 
 _J = {name: i for i, name in enumerate(talos.ACTUATED_JOINTS)}
-_UPPER = np.array([_J[j] for j in (*talos.TORSO_JOINTS, *talos.ARM_JOINTS["left"], *talos.ARM_JOINTS["right"])])
-"""Actuated indices of the torso and arm joints, in SagCompensation.upper_torques order."""
+_UPPER = np.array([_J[j] for j in talos.UPPER_BODY_JOINTS])
+"""Actuated indices of talos.UPPER_BODY_JOINTS (the order of SagCompensation.torques' upper-body part)."""
 HEIGHT_RAMP_S = 1.0
 """Time to bring the CoM from its initial height to the walking height [s]."""
 
@@ -444,14 +444,14 @@ class WalkingController:
             cop[2] = 0.0
             t_world = np.cross(cop, f_world)
             wrenches[side] = (rot.T @ f_world, rot.T @ t_world)
-        tau = self._sag.leg_torques(q_meas, wrenches)
+        tau, upper = self._sag.torques(q_meas, wrenches)
         out = q_act.copy()
         gain = self.params.sag_compensation / self.params.servo_kp_leg
         for side in ("left", "right"):
             out[[_J[j] for j in talos.LEG_JOINTS[side]]] += gain * tau[side]
         kp = np.full(len(_UPPER), self.params.servo_kp_arm)
         kp[:len(talos.TORSO_JOINTS)] = self.params.servo_kp_torso
-        out[_UPPER] += self.params.sag_compensation * self._sag.upper_torques(q_meas) / kp
+        out[_UPPER] += self.params.sag_compensation * upper / kp
         return out
 
     def _servo_damping(self, q_des: np.ndarray, reading: ProprioReading, dt: float) -> np.ndarray:
