@@ -134,6 +134,7 @@ class ExecutorActor(Actor):
         "pour_accept_m": 0.02,
         "pour_accept_rad": 0.05,
         "shoulder_y_m": 0.2,
+        "pour_turned_from_m": [0.0, 0.45],
         "holding_torso_weight": 30.0,
         "pour_hold_s": 1.5,
         "speed": 0.5,
@@ -769,6 +770,15 @@ class ExecutorActor(Actor):
         y = float(self.params["shoulder_y_m"])
         return self._in_base(0.0, y if side == "left" else -y)
 
+    def _pour_turned_from(self, side: str) -> np.ndarray:
+        """The point (x, y) [m] the pour hand's approach is turned away from as it holds the bottle
+        upright for the pour: `pour_turned_from_m` (forward, left of the base; mirrored for the
+        right hand), farther out than the shoulder so that the hand points across the body and the
+        forearm's roll takes the tilt (turned from the shoulder the wrist was bent to its limit
+        and the tilt was refused ~9 deg short; bench/pour_turn.py)."""
+        forward, left = (float(v) for v in self.params["pour_turned_from_m"])
+        return self._in_base(forward, left if side == "left" else -left)
+
     def _hold_of(self, item: str, side: str) -> tuple[np.ndarray, np.ndarray]:
         """The grasp of a held item: its centre and upright axes in the tool frame."""
         self._held(item, side)  # recovers the grasp from the grounded state after a restart
@@ -805,7 +815,7 @@ class ExecutorActor(Actor):
             spot = np.append(self._in_base(float(forward), mirror * float(left)), float(height))
             side = mirror * heading_axes(self.base.pose.orientation)[1]  # the bottle on its hand's side
             try:
-                tool = bottle_placement(spot, self._shoulder(pour_side), *bottle_grasp, source, target, side, tilt,
+                tool = bottle_placement(spot, self._pour_turned_from(pour_side), *bottle_grasp, source, target, side, tilt,
                                         clearance, pivot_up)
                 # the cup goes under where the bottle ends, so a placement a little short serves: all
                 # five spots were once refused 8-13 mm short, and the same pour dispatched again passed
