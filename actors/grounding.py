@@ -48,6 +48,7 @@ class GroundingActor(Actor):
         "hold_distance_m": 0.15,
         "closed_fraction": 0.5,
         "empty_fraction": 0.8,
+        "open_fraction": None,
         "confirm_poured": 4,
         "occluded_within_m": 0.0,
         "still_rad_s": 0.05,
@@ -60,6 +61,8 @@ class GroundingActor(Actor):
                            hold_distance_m=float(self.params["hold_distance_m"]),
                            closed_fraction=float(self.params["closed_fraction"]),
                            empty_fraction=float(self.params["empty_fraction"]),
+                           open_fraction=None if self.params["open_fraction"] is None
+                           else float(self.params["open_fraction"]),
                            occluded_within_m=float(self.params["occluded_within_m"]))
         self.grounder = SymbolGrounder(tea_world(), self.atoms, model.init, rules, int(self.params["confirm"]),
                                        int(self.params["confirm_poured"]))

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from domain.grounding.debounce import Debouncer
-from domain.grounding.holding import Hold, grasp_begins, gripper_holds_something, nearest_item
+from domain.grounding.holding import Hold, grasp_begins, gripper_keeps_holding, nearest_item
 from domain.grounding.rules import RuleParams, on_support, poured_after, sunk_into
 from domain.grounding.world import GroundingWorld
 from domain.task.atoms import Atom
@@ -106,7 +106,7 @@ class SymbolGrounder:
         on the item last seen near it."""
         p = self.params
         for arm, hand in obs.hands.items():
-            if arm in self._holds and not gripper_holds_something(hand.gripper_closed, p):
+            if arm in self._holds and not gripper_keeps_holding(hand.gripper_closed, p):
                 del self._holds[arm]
         taken = {h.item for h in self._holds.values()}
         for arm, hand in obs.hands.items():

@@ -51,6 +51,12 @@ def gripper_holds_something(closed: float, p: RuleParams) -> bool:
     return p.closed_fraction <= closed < p.empty_fraction
 
 
+def gripper_keeps_holding(closed: float, p: RuleParams) -> bool:
+    """A held grasp goes on: the fingers are not opened below `release_fraction` and not closed
+    to `empty_fraction` (the item slipped out)."""
+    return p.release_fraction <= closed < p.empty_fraction
+
+
 def grasp_begins(closed: float, load_n: float, hand_to_item_m: float, p: RuleParams) -> bool:
     """A grasp is sensed: fingers stopped on something, the wrist carries load, and the item was
     last seen within `hold_distance_m` of the hand."""

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from domain.errors import InvalidValue
 from domain.grounding.world import ItemShape, SupportSurface
 
 
@@ -14,7 +15,9 @@ class RuleParams:
     """Thresholds of the rules: on: bottom within z_tolerance_m [m] of the top and inside the
     top's outline (less margin_m [m]); grasp: gripper closed beyond closed_fraction [-] but short
     of empty_fraction [-] (closed on nothing), item within hold_distance_m [m] of the hand, and a
-    held load above min_load_n [N]; poured: a held-weight change beyond pour_change_n [N] from the
+    held load above min_load_n [N]; a held grasp ends when the fingers open below open_fraction [-]
+    (None: closed_fraction; lower, a hysteresis: fingers on an item yield under a knock or a load)
+    or close to empty_fraction; poured: a held-weight change beyond pour_change_n [N] from the
     mean of the first settle_samples [-] readings of the item hanging free of every support. An
     item not held but within occluded_within_m [m] of a hand is hidden by it: its track is not
     trusted (0 turns this off)."""
@@ -23,11 +26,26 @@ class RuleParams:
     margin_m: float = 0.0
     closed_fraction: float = 0.5
     empty_fraction: float = 0.8
+    open_fraction: float | None = None
     hold_distance_m: float = 0.15
     min_load_n: float = 0.2
     pour_change_n: float = 1.0
     settle_samples: int = 5
     occluded_within_m: float = 0.0
+
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.closed_fraction < self.empty_fraction <= 1.0:
+            raise InvalidValue(f"gripper fractions need 0 < closed_fraction ({self.closed_fraction}) < "
+                                 f"empty_fraction ({self.empty_fraction}) <= 1")
+        if self.open_fraction is not None and not 0.0 <= self.open_fraction <= self.closed_fraction:
+            raise InvalidValue(f"open_fraction must be within [0, closed_fraction {self.closed_fraction}], "
+                                 f"got {self.open_fraction}")
+
+    @property
+    def release_fraction(self) -> float:
+        """The closure [-] below which a held grasp ends."""
+        return self.closed_fraction if self.open_fraction is None else self.open_fraction
 
 
 def within_outline(item_position: np.ndarray, support: SupportSurface, margin_m: float = 0.0) -> bool:

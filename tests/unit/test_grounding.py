@@ -9,9 +9,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from domain.errors import InvalidValue
 from domain.grounding.debounce import Debouncer
 from domain.grounding.grounder import HandObservation, ItemObservation, Observation, SymbolGrounder
-from domain.grounding.holding import Hold, grasp_begins, nearest_item
+from domain.grounding.holding import Hold, grasp_begins, gripper_keeps_holding, nearest_item
 from domain.grounding.rules import RuleParams, on_support, poured_after
 from domain.grounding.world import tea_world
 from domain.task.atoms import Atom
@@ -185,6 +186,29 @@ def test_a_gripper_closing_on_nothing_or_opening_ends_the_hold() -> None:
     g.update(Observation(0.3, items, {"rarm": hand_at(CUP_AT, 1.0, 0.6)}))
     g.update(Observation(0.4, items, {"rarm": hand_at(CUP_AT, 1.0, 0.0)}))  # opened
     assert Atom("grasp", ("rarm", "cup")) not in g.state
+
+
+@given(st.floats(0.0, 1.0))
+def test_a_held_grasp_ends_below_open_fraction_not_below_closed_fraction(closed: float) -> None:
+    """Hysteresis: fingers on a held item that yield into the band between open_fraction and
+    closed_fraction keep the grasp; below it, or closed to empty_fraction, it ends."""
+    params = RuleParams(closed_fraction=0.15, open_fraction=0.08)
+    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, params, confirm=1)
+    items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)}
+    g.update(Observation(0.0, items, {"rarm": hand_at(CUP_AT, 1.0, 0.25)}))
+    g.update(Observation(0.1, items, {"rarm": hand_at(CUP_AT, 1.0, closed)}))
+    assert (Atom("grasp", ("rarm", "cup")) in g.state) == (0.08 <= closed < 0.8)
+    assert gripper_keeps_holding(closed, params) == (0.08 <= closed < 0.8)
+    assert gripper_keeps_holding(closed, RuleParams(closed_fraction=0.15)) == (0.15 <= closed < 0.8)
+
+
+@pytest.mark.parametrize("values", [{"closed_fraction": 0.9}, {"closed_fraction": 0.0},
+                                    {"closed_fraction": 0.15, "open_fraction": 0.2},
+                                    {"open_fraction": -0.1}, {"empty_fraction": 1.5}])
+def test_inconsistent_gripper_fractions_are_refused_by_name(values: dict[str, float]) -> None:
+    with pytest.raises(InvalidValue, match="fraction"):
+        RuleParams(**values)
 
 
 def test_an_item_hidden_by_an_empty_hand_keeps_its_atoms_until_the_hand_leaves() -> None:
