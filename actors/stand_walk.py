@@ -61,8 +61,10 @@ class StandWalkParams:
     side stance_width_m apart): the planner's lattice (4 cm cells, 10 cm goal tolerance) ended its
     walks 2-3 cm short, and a smaller tolerance made it run out of time; level_below_rad [rad],
     level_within_m [m]: planned soles within this of level and of the standing soles' height are
-    put level at that height (the heightmap's plane fits tilted them 0.2-0.8 deg and 3-9 mm down
-    on the flat floor; the walks that fell had the larger tilts); stagger_m [m]: feet further apart
+    put level at that height (the heightmap's plane fits tilted them 0.2-3.2 deg and 3-9 mm down
+    on the flat floor; two walks to the table fell after a sole planned 3.1-3.2 deg tilted, above
+    the 0.05 rad this was, and the same plan with that sole tilted 3.1 deg fell in 6 of 8 walks of
+    bench/planned_tilt.py, level in none); stagger_m [m]: feet further apart
     than this along the front foot's heading are squared up first (the rear foot beside the front one)."""
 
     standoff_m: float = 0.47
@@ -79,7 +81,7 @@ class StandWalkParams:
     stance_width_m: float = 0.17
     stance_tolerance_m: float = 0.012
     stance_tolerance_rad: float = 0.03
-    level_below_rad: float = 0.05
+    level_below_rad: float = 0.1
     stagger_m: float = 0.05
     level_within_m: float = 0.02
 
