@@ -146,7 +146,8 @@ def test_both_hands_pick_and_the_bottle_is_poured_into_the_cup(seed: int) -> Non
     refused = []
     for forward, left, height in SPOTS:  # the executor's pour, spot by spot
         spot = np.append(robot.in_base(forward, left), height)
-        tool = bottle_placement(spot, robot.in_base(0.0, 0.2), b_off, b_rot, bottle, cup, np.array([0.0, 1.0]),
+        tool = bottle_placement(spot, robot.in_base(*EXECUTOR["pour_turned_from_m"]), b_off, b_rot, bottle, cup,
+                                np.array([0.0, 1.0]),
                                 POUR["tilt"], POUR["clearance"], POUR["pivot_up"])
         plan = robot.plan_holding("left", ("reach",), tool, table=True)
         if not plan.feasible:
