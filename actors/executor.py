@@ -93,6 +93,10 @@ IK_PLAN = K.RPC.format(service="ik/plan")
 TRACK = K.RPC.format(service="tracker/track")
 LEG_JOINTS = frozenset((*talos.LEG_JOINTS["left"], *talos.LEG_JOINTS["right"]))
 HOLD_JOINTS = talos.UPPER_BODY_JOINTS
+HELD_MOVE = ("line", "reach")
+"""Motion kinds, in order, of the pour's moves of held items: along a line first, so the item keeps
+its attitude on the way (moved in joint space from one upright placement to the next, a held bottle
+slid 58 mm in the fingers in the sim), else in joint space."""
 
 
 class ActionFailed(Exception):
@@ -819,7 +823,7 @@ class ExecutorActor(Actor):
                                         clearance, pivot_up)
                 # the cup goes under where the bottle ends, so a placement a little short serves: all
                 # five spots were once refused 8-13 mm short, and the same pour dispatched again passed
-                plan = await self._plan(pour_side, "reach", tool, clock, obstacles=True,
+                plan = await self._plan(pour_side, HELD_MOVE, tool, clock, obstacles=True,
                                         accept_position_m=float(self.params["pour_accept_m"]))
                 await self._move(plan, f"pour-bottle-{a.from_item}-{k}", clock)
                 # the cup under the top of the bottle where the hand has it now
@@ -828,7 +832,7 @@ class ExecutorActor(Actor):
                 cup_centre = cup_spot(top, target, clearance)
                 cup_before = self._tool(hold_side)
                 cup_tool = upright_hold_tool(cup_centre, self._shoulder(hold_side), *cup_grasp)
-                plan = await self._plan_once(hold_side, "reach", cup_tool, clock, **still)
+                plan = await self._plan(hold_side, HELD_MOVE, cup_tool, clock, **still)
                 await self._move(plan, f"pour-cup-{a.to_item}-{k}", clock)
                 upright = self._tool(pour_side)
                 try:
@@ -837,7 +841,7 @@ class ExecutorActor(Actor):
                     # the cup out of the bottle's way before the next spot: moving on, the bottle was once
                     # knocked out of the fingers against the cup under it (the tilt planned before the cup
                     # moved, to spare that motion, was refused where the tilt after it was not)
-                    back = await self._plan_once(hold_side, "reach", cup_before, clock, **still)
+                    back = await self._plan(hold_side, HELD_MOVE, cup_before, clock, **still)
                     await self._move(back, f"pour-cup-back-{a.to_item}-{k}", clock)
                     raise
             except (ActionFailed, DomainError) as exc:
@@ -846,7 +850,7 @@ class ExecutorActor(Actor):
                 continue
             await self._move(plan, f"pour-tilt-{a.from_item}", clock)
             await self._wait_until(self._sim_time() + float(self.params["pour_hold_s"]), clock)
-            back = await self._plan_once(pour_side, "reach", upright, clock, **still)
+            back = await self._plan(pour_side, HELD_MOVE, upright, clock, **still)
             await self._move(back, f"pour-back-{a.from_item}", clock)
             cup = self._held(a.to_item, hold_side)
             return f"poured {a.from_item} into {a.to_item} over {np.round(cup, 3).tolist()} (spot {k})"

@@ -1,6 +1,8 @@
-"""The IK problems of the motion kinds the IK actor serves: "reach" (the tool frame to a pose),
-"approach" (straight in along the tool's approach axis from a pre-grasp pose) and "pour" (lift,
-then tilt about an axis through a pivot)."""
+"""The IK problems of the motion kinds the IK actor serves: "reach" (the tool frame to a pose; the
+arm moves there in joint space), "line" (the tool frame along the straight line and constant-rate
+turn to a pose, as waypoints: a held item keeps its attitude on the way), "approach" (straight in
+along the tool's approach axis from a pre-grasp pose) and "pour" (lift, then tilt about an axis
+through a pivot)."""
 
 from __future__ import annotations
 
@@ -11,10 +13,11 @@ from domain.ik.api import frame_pose
 from domain.ik.environment import BoxObstacle
 from domain.ik.errors import IkInputError
 from domain.ik.held import HeldItem
+from domain.ik.paths import LinePath, PathSequence
 from domain.ik.problem import ReachProblem, TrajectoryProblem
 from domain.ik.task_paths import pouring_path, reach_path
 
-KINDS: tuple[str, ...] = ("reach", "approach", "pour")
+KINDS: tuple[str, ...] = ("reach", "line", "approach", "pour")
 
 
 def motion_problem(kind: str, arm: str, target: pin.SE3, q_init: np.ndarray, held: tuple[HeldItem, ...] = (),
@@ -24,6 +27,9 @@ def motion_problem(kind: str, arm: str, target: pin.SE3, q_init: np.ndarray, hel
     `target`'s position is the pivot [m], `tilt_axis` the world axis (default +x) [-]."""
     if kind == "reach":
         return ReachProblem(arm, target, q_init, obstacles=obstacles, held=held)
+    if kind == "line":
+        return TrajectoryProblem(arm, PathSequence((LinePath(frame_pose(q_init, arm), target),)), q_init,
+                                 obstacles=obstacles, held=held)
     if kind == "approach":
         return TrajectoryProblem(arm, reach_path(frame_pose(q_init, arm), target), q_init, obstacles=obstacles,
                                  held=held)

@@ -75,7 +75,7 @@ class BoxShape:
 @message("ArmMotionRequest")
 @dataclass(frozen=True)
 class ArmMotionRequest:
-    """Plan an arm motion: `kind` "reach" (to `target`) or a named path ("approach", "pour"), for
+    """Plan an arm motion: `kind` "reach" (to `target`) or a named path ("line", "approach", "pour"), for
     `arm` (left, right), target hand pose in `frame`, parameter overrides (n_collision, n_traj,
     speed, ...; docs/ik.md), the items the hands hold (kept clear of the body and each other) and
     static obstacles (kept clear of the body and the held items)."""

@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from actors.executor import ExecutorActor
+from actors.executor import HELD_MOVE, ExecutorActor
 from actors.ik import IkActor
 from domain.execution import (
     ITEMS,
@@ -149,16 +149,18 @@ def test_both_hands_pick_and_the_bottle_is_poured_into_the_cup(seed: int) -> Non
         tool = bottle_placement(spot, robot.in_base(*EXECUTOR["pour_turned_from_m"]), b_off, b_rot, bottle, cup,
                                 np.array([0.0, 1.0]),
                                 POUR["tilt"], POUR["clearance"], POUR["pivot_up"])
-        plan = robot.plan_holding("left", ("reach",), tool, table=True)
+        plan = robot.plan_holding("left", HELD_MOVE, tool, table=True)
         if not plan.feasible:
             refused.append(plan.message)
             continue
         robot.move(plan)
         centre = robot.held("plastic_bottle")
         top, _, _ = tilted_top(robot.tool("left"), centre, bottle, spot - centre, POUR["tilt"], POUR["pivot_up"])
-        plan = robot.plan("right", "reach", upright_hold_tool(cup_spot(top, cup, POUR["clearance"]),
-                                                              robot.in_base(0.0, -0.2), c_off, c_rot), table=True,
-                          hold_other_hand=True)
+        cup_tool = upright_hold_tool(cup_spot(top, cup, POUR["clearance"]), robot.in_base(0.0, -0.2), c_off, c_rot)
+        for kind in HELD_MOVE:  # as the executor: along a line first, else in joint space
+            plan = robot.plan("right", kind, cup_tool, table=True, hold_other_hand=True)
+            if plan.feasible:
+                break
         if not plan.feasible:
             refused.append(plan.message)
             continue

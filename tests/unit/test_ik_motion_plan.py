@@ -55,3 +55,30 @@ def test_interpolate_quality_clamps_and_interpolates() -> None:
     assert interpolate_quality(QE, "speed_fraction", 0.325) == pytest.approx(0.75)
     with pytest.raises(MotionQualityInputError):
         interpolate_quality(QE, "n_traj", 3)
+
+
+def test_a_line_motion_keeps_the_hand_on_the_straight_line_to_its_target() -> None:
+    """The "line" kind: waypoints along the straight line (and constant-rate turn) to the target,
+    so a held item keeps its attitude on the way; "reach" gives one configuration at the target."""
+    from domain.ik.requests import motion_problem
+
+    q0 = standing_q()
+    start = frame_pose(q0, "left")
+    turn = pin.exp3(np.array([0.0, 0.0, 0.3]))
+    target = pin.SE3(turn @ start.rotation, start.translation + np.array([0.08, -0.06, 0.05]))
+    problem = motion_problem("line", "left", target, q0)
+    assert isinstance(problem, TrajectoryProblem)
+    plan = plan_motion(problem, IkParams(n_collision=30, n_traj=6), 0.5)
+    assert plan.feasible, plan.message
+    waypoints = plan.ik.q_trajectory
+    assert len(waypoints) == 6
+    direction = (target.translation - start.translation) / np.linalg.norm(target.translation - start.translation)
+    for q in waypoints:
+        hand = frame_pose(q, "left")
+        offset = hand.translation - start.translation
+        off_line = offset - (offset @ direction) * direction
+        assert np.linalg.norm(off_line) < 0.004  # on the line, within the IK's acceptance
+        tilt = np.degrees(np.arccos(np.clip((hand.rotation @ start.rotation.T)[2, 2], -1.0, 1.0)))
+        assert tilt < 1.0  # the turn is about the vertical only: no tilt on the way
+    assert np.linalg.norm(frame_pose(waypoints[-1], "left").translation - target.translation) < 0.004
+    assert isinstance(motion_problem("reach", "left", target, q0), ReachProblem)
