@@ -21,13 +21,13 @@ import pinocchio as pin
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from actors.executor import ExecutorActor  # noqa: E402
+from actors.executor import HELD_MOVE, ExecutorActor  # noqa: E402
 from actors.ik import IkActor  # noqa: E402
 from domain.execution.geometry import ITEMS  # noqa: E402
 from domain.execution.heading import heading_axes, in_heading  # noqa: E402
 from domain.execution.pouring import bottle_placement, cup_spot, tilted_top, upright_hold_tool  # noqa: E402
 from domain.grounding.world import tea_world  # noqa: E402
-from domain.ik import BoxObstacle, HeldItem, IkParams, frame_pose, load_ik_model  # noqa: E402
+from domain.ik import BoxObstacle, HeldItem, IkParams, TrajectoryResult, frame_pose, load_ik_model  # noqa: E402
 from domain.ik.requests import motion_problem  # noqa: E402
 from domain.motion_quality.motion_plan import plan_motion  # noqa: E402
 from domain.perception.clouds import pose_matrix  # noqa: E402
@@ -45,17 +45,24 @@ def ik_params(**overrides: object) -> IkParams:
     return IkParams(**{**values, **overrides})
 
 
-def solve(kind: str, arm: str, target: np.ndarray, q: np.ndarray, held: tuple[HeldItem, ...],
+def solve(kinds: tuple[str, ...], arm: str, target: np.ndarray, q: np.ndarray, held: tuple[HeldItem, ...],
           ways: tuple[dict, ...], **request: object):
-    """The first feasible plan over the executor's ways of asking (None when all are refused)."""
+    """The first feasible plan over the executor's ways of asking and motion kinds (None when all
+    are refused)."""
     table = tea_world().supports["table"].box()
     obstacles = (BoxObstacle(pin.SE3(np.eye(3), np.array(table[0])), table[1], "table"),)
     for way in ways:
-        plan = plan_motion(motion_problem(kind, arm, pin.SE3(target), q, held, obstacles, **request),
-                           ik_params(**way), float(P["holding_speed"]))
-        if plan.feasible:
-            return plan
+        for kind in kinds:
+            plan = plan_motion(motion_problem(kind, arm, pin.SE3(target), q, held, obstacles, **request),
+                               ik_params(**way), float(P["holding_speed"]))
+            if plan.feasible:
+                return plan
     return None
+
+
+def final_q(plan) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """Where a plan leaves the robot: its one configuration, or its last waypoint's."""
+    return plan.ik.q_trajectory[-1] if isinstance(plan.ik, TrajectoryResult) else plan.ik.q
 
 
 def pour_at(start: dict, spot_fbh: list[float], turned_from: list[float]) -> tuple[str, float | None]:
@@ -74,24 +81,24 @@ def pour_at(start: dict, spot_fbh: list[float], turned_from: list[float]) -> tup
     tool = bottle_placement(spot, in_heading(pos, quat, *turned_from), in_bottle[:3, 3], in_bottle[:3, :3], BOTTLE,
                             CUP, heading_axes(quat)[1], tilt, clearance, pivot_up)
     ways = ({"hold_other_hand": True, **accept}, {"torso_weight": float(P["holding_torso_weight"]), **accept}, accept)
-    placed = solve("reach", "left", tool, q0, held, ways)
+    placed = solve(HELD_MOVE, "left", tool, q0, held, ways)
     if placed is None:
         return "bottle", None
-    q1 = placed.ik.q
+    q1 = final_q(placed)
     bottle = (frame_pose(q1, "left").homogeneous @ in_bottle)[:3, 3]
     top, _, _ = tilted_top(frame_pose(q1, "left").homogeneous, bottle, BOTTLE, spot - bottle, tilt, pivot_up)
     cup_tool = upright_hold_tool(cup_spot(top, CUP, clearance), in_heading(pos, quat, 0.0, -SHOULDER[1]),
                                  in_cup[:3, 3], in_cup[:3, :3])
-    cup_placed = solve("reach", "right", cup_tool, q1, held, still)
+    cup_placed = solve(HELD_MOVE, "right", cup_tool, q1, held, still)
     if cup_placed is None:
         return "cup", None
-    q2 = cup_placed.ik.q
+    q2 = final_q(cup_placed)
     upright = frame_pose(q2, "left").homogeneous
     bottle, cup = (upright @ in_bottle)[:3, 3], (frame_pose(q2, "right").homogeneous @ in_cup)[:3, 3]
     _, pivot, axis = tilted_top(upright, bottle, BOTTLE, cup - bottle, tilt, pivot_up)
     target = upright.copy()
     target[:3, 3] = pivot
-    tilted = solve("pour", "left", target, q2, held,
+    tilted = solve(("pour",), "left", target, q2, held,
                    ({"hold_other_hand": True, **accept, "accept_rotation_rad": float(P["pour_accept_rad"])},),
                    tilt_axis=axis, lift_m=0.0, tilt_rad=tilt)
     if tilted is None:

@@ -64,7 +64,7 @@ TASK_TIMEOUT_S = 150.0
 pytestmark = [pytest.mark.slow]
 completes = pytest.mark.skipif(
     not os.environ.get("HYOKA_TEA_E2E"),
-    reason="the tea task completes in nearly every run but not in all (64 of 66 end-to-end test runs on "
+    reason="the tea task completes in nearly every run but not in all (81 of 84 end-to-end test runs on "
            "session 6's code; docs/executor.md, 'State': an item slipping out of the fingers); "
            "`make e2e` runs these (HYOKA_TEA_E2E=1)",
 )
