@@ -45,6 +45,7 @@ class GroundingActor(Actor):
         "confirm": 2,
         "z_tolerance_m": 0.03,
         "pour_change_n": 1.0,
+        "pour_source_fraction": 0.5,
         "hold_distance_m": 0.15,
         "closed_fraction": 0.5,
         "empty_fraction": 0.8,
@@ -58,6 +59,7 @@ class GroundingActor(Actor):
         model = load_task((PDDL_DIR / self.params["domain"]).read_text(), (PDDL_DIR / self.params["problem"]).read_text())
         self.atoms = model.all_atoms()
         rules = RuleParams(z_tolerance_m=float(self.params["z_tolerance_m"]), pour_change_n=float(self.params["pour_change_n"]),
+                           pour_source_fraction=float(self.params["pour_source_fraction"]),
                            hold_distance_m=float(self.params["hold_distance_m"]),
                            closed_fraction=float(self.params["closed_fraction"]),
                            empty_fraction=float(self.params["empty_fraction"]),

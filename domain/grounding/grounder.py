@@ -162,6 +162,7 @@ class SymbolGrounder:
                 out[atom] = held_by.get(item) == arm
             elif atom.predicate == "handempty" and atom.args[0] in obs.hands:
                 out[atom] = atom.args[0] not in self._holds
+        weighed = []  # the hands whose held item was weighed in this observation
         for arm, hold in list(self._holds.items()):
             if arm not in obs.hands:
                 continue
@@ -173,7 +174,13 @@ class SymbolGrounder:
             if not hold.baseline_ready(p.settle_samples):
                 self._holds[arm] = hold.with_free_load(load, p.settle_samples)
                 continue
+            self._holds[arm] = hold.with_reading(load)
+            weighed.append(arm)
+        for arm in weighed:
+            hold = self._holds[arm]
             atom = Atom("poured", (hold.item,))
             if atom in self._values:
-                out[atom] = poured_after(self._values[atom].value, float(hold.baseline_n), load, p)
+                losses = [-float(h.change_n) for a, h in self._holds.items() if a != arm and h.change_n is not None]
+                out[atom] = poured_after(self._values[atom].value, float(hold.baseline_n), float(hold.load_n), p,
+                                         max(losses) if losses else None)
         return out

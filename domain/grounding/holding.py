@@ -19,14 +19,16 @@ from domain.grounding.rules import RuleParams
 
 @dataclass(frozen=True)
 class Hold:
-    """One hand holding one item: the item's centre in the hand frame [m] seen at the grasp, and
-    the load baseline [N] of the item hanging free (None until it has been lifted off; `samples`
-    counts the free-hanging readings averaged into it)."""
+    """One hand holding one item: the item's centre in the hand frame [m] seen at the grasp, the
+    load baseline [N] of the item hanging free (None until it has been lifted off; `samples`
+    counts the free-hanging readings averaged into it) and the latest free-hanging load [N] read
+    after the baseline was complete (None before)."""
 
     item: str
     offset_in_hand: np.ndarray
     baseline_n: float | None = None
     samples: int = 0
+    load_n: float | None = None
 
     def item_position(self, hand_position: np.ndarray, hand_rotation: np.ndarray) -> np.ndarray:
         """Where the held item's centre is now [m] (world), from the hand's pose."""
@@ -43,6 +45,17 @@ class Hold:
     def baseline_ready(self, settle_samples: int) -> bool:
         """Whether the free-hanging baseline is complete."""
         return self.samples >= settle_samples
+
+    def with_reading(self, load_n: float) -> Hold:
+        """The latest free-hanging load reading [N] (after the baseline)."""
+        return replace(self, load_n=float(load_n))
+
+    @property
+    def change_n(self) -> float | None:
+        """The held weight's change [N] from the baseline at the latest reading (None before one)."""
+        if self.baseline_n is None or self.load_n is None:
+            return None
+        return self.load_n - self.baseline_n
 
 
 def gripper_holds_something(closed: float, p: RuleParams) -> bool:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,7 +19,9 @@ class RuleParams:
     held load above min_load_n [N]; a held grasp ends when the fingers open below open_fraction [-]
     (None: closed_fraction; lower, a hysteresis: fingers on an item yield under a knock or a load)
     or close to empty_fraction; poured: a held-weight change beyond pour_change_n [N] from the
-    mean of the first settle_samples [-] readings of the item hanging free of every support. An
+    mean of the first settle_samples [-] readings of the item hanging free of every support; a
+    gain fills the item only while another held item has lost at least pour_source_fraction [-] of
+    pour_change_n (the water changed hands; a push on the hand is no fill; 0: any gain fills). An
     item not held but within occluded_within_m [m] of a hand is hidden by it: its track is not
     trusted (0 turns this off)."""
 
@@ -30,6 +33,7 @@ class RuleParams:
     hold_distance_m: float = 0.15
     min_load_n: float = 0.2
     pour_change_n: float = 1.0
+    pour_source_fraction: float = 0.5
     settle_samples: int = 5
     occluded_within_m: float = 0.0
 
@@ -41,6 +45,9 @@ class RuleParams:
         if self.open_fraction is not None and not 0.0 <= self.open_fraction <= self.closed_fraction:
             raise InvalidValue(f"open_fraction must be within [0, closed_fraction {self.closed_fraction}], "
                                  f"got {self.open_fraction}")
+
+        if not (math.isfinite(self.pour_source_fraction) and self.pour_source_fraction >= 0.0):
+            raise InvalidValue(f"pour_source_fraction must be a finite number >= 0, got {self.pour_source_fraction}")
 
     @property
     def release_fraction(self) -> float:
@@ -67,12 +74,18 @@ def sunk_into(item_position: np.ndarray, item: ItemShape, support: SupportSurfac
     return within_outline(item_position, support) and bottom < support.top_z - p.z_tolerance_m
 
 
-def poured_after(previous: bool, load_at_grasp_n: float, load_now_n: float, p: RuleParams) -> bool:
-    """(poured item) for a held item: gaining weight beyond pour_change_n fills it, losing weight
-    beyond it empties it; otherwise it stays as it was."""
+def poured_after(previous: bool, load_at_grasp_n: float, load_now_n: float, p: RuleParams,
+                 source_loss_n: float | None = None) -> bool:
+    """(poured item) for a held item: gaining weight beyond pour_change_n fills it, if another held
+    item lost at least pour_source_fraction of that (`source_loss_n` [N], the largest loss of the
+    other held items; None: no other held item has a weight); losing weight beyond pour_change_n
+    empties it; otherwise it stays as it was."""
     change = load_now_n - load_at_grasp_n
     if change >= p.pour_change_n:
-        return True
+        needed = p.pour_source_fraction * p.pour_change_n
+        if needed <= 0.0 or (source_loss_n is not None and source_loss_n >= needed):
+            return True
+        return previous
     if change <= -p.pour_change_n:
         return False
     return previous

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -16,13 +17,19 @@ from domain.grounding.holding import Hold, grasp_begins, gripper_keeps_holding, 
 from domain.grounding.rules import RuleParams, on_support, poured_after
 from domain.grounding.world import tea_world
 from domain.task.atoms import Atom
-from domain.task.model import load_task
+from domain.task.model import TaskModel, load_task
 
 PDDL = Path(__file__).resolve().parents[2] / "pddl" / "tea"
 WORLD = tea_world()
 TABLE = WORLD.supports["table"]
 BOTTLE = WORLD.items["plastic_bottle"]
 P = RuleParams()
+
+
+@functools.cache
+def tea_model() -> TaskModel:
+    """The tea task, parsed once (the first parse takes ~1 s: too slow inside a hypothesis example)."""
+    return load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
 
 
 @given(x=st.floats(0.43, 1.01), y=st.floats(-0.54, 0.54), dz=st.floats(-0.029, 0.029))
@@ -74,11 +81,21 @@ def test_the_nearest_free_item_is_the_one_grasped() -> None:
 
 @given(previous=st.booleans(), at_grasp=st.floats(0, 10), change=st.floats(-10, 10))
 def test_poured_follows_the_sign_of_a_large_weight_change(previous: bool, at_grasp: float, change: float) -> None:
-    result = poured_after(previous, at_grasp, at_grasp + change, P)
+    result = poured_after(previous, at_grasp, at_grasp + change, P, source_loss_n=abs(change))
     if abs(change) < 1.0 - 1e-9:
         assert result == previous
     elif abs(change) > 1.0 + 1e-9:
         assert result == (change > 0)
+
+
+@given(previous=st.booleans(), change=st.floats(1.01, 10), source_loss=st.none() | st.floats(-10, 10))
+def test_a_gain_fills_only_while_another_held_item_lost_weight(previous: bool, change: float,
+                                                               source_loss: float | None) -> None:
+    """The water changes hands: a gain with no held item losing at least half of pour_change_n
+    (a push on the hand) leaves the value; with pour_source_fraction 0 any gain fills."""
+    result = poured_after(previous, 1.0, 1.0 + change, P, source_loss_n=source_loss)
+    assert result == (previous or (source_loss is not None and source_loss >= 0.5))
+    assert poured_after(previous, 1.0, 1.0 + change, RuleParams(pour_source_fraction=0.0), source_loss_n=source_loss)
 
 
 @given(observations=st.lists(st.booleans(), max_size=30))
@@ -95,7 +112,7 @@ def test_debouncer_flips_only_after_two_consecutive_opposites(observations: list
 
 @pytest.fixture
 def grounder() -> SymbolGrounder:
-    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    model = tea_model()
     return SymbolGrounder(WORLD, model.all_atoms(), model.init)
 
 
@@ -136,7 +153,7 @@ def hand_at(position: np.ndarray, load: float, closed: float = HOLDING) -> HandO
 def test_grasp_lift_then_pour_moves_water_from_bottle_to_cup() -> None:
     """Both items grasped on the table (loads pressed against it are not weight), lifted, then the
     water changes hands; the items are hidden by the hands from the grasp on."""
-    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    model = tea_model()
     g = SymbolGrounder(WORLD, model.all_atoms(), model.init, RuleParams(closed_fraction=0.15), confirm=2, confirm_poured=2)
     hidden = {"plastic_bottle": ItemObservation(BOTTLE_AT, False), "cup": ItemObservation(CUP_AT, False)}
     g.update(Observation(0.0, {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)},
@@ -165,7 +182,7 @@ def test_grasp_lift_then_pour_moves_water_from_bottle_to_cup() -> None:
 
 
 def test_pressing_a_held_item_on_the_table_is_not_pouring() -> None:
-    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    model = tea_model()
     g = SymbolGrounder(WORLD, model.all_atoms(), model.init, confirm=1, confirm_poured=1)
     items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)}
     for t, load in enumerate([0.5, 6.0, 9.0, 0.5, 12.0]):
@@ -174,7 +191,7 @@ def test_pressing_a_held_item_on_the_table_is_not_pouring() -> None:
 
 
 def test_a_gripper_closing_on_nothing_or_opening_ends_the_hold() -> None:
-    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    model = tea_model()
     g = SymbolGrounder(WORLD, model.all_atoms(), model.init, confirm=1)
     items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)}
     g.update(Observation(0.0, items, {"rarm": hand_at(CUP_AT, 1.0, 0.6)}))
@@ -193,7 +210,7 @@ def test_a_held_grasp_ends_below_open_fraction_not_below_closed_fraction(closed:
     """Hysteresis: fingers on a held item that yield into the band between open_fraction and
     closed_fraction keep the grasp; below it, or closed to empty_fraction, it ends."""
     params = RuleParams(closed_fraction=0.15, open_fraction=0.08)
-    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    model = tea_model()
     g = SymbolGrounder(WORLD, model.all_atoms(), model.init, params, confirm=1)
     items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)}
     g.update(Observation(0.0, items, {"rarm": hand_at(CUP_AT, 1.0, 0.25)}))
@@ -203,18 +220,35 @@ def test_a_held_grasp_ends_below_open_fraction_not_below_closed_fraction(closed:
     assert gripper_keeps_holding(closed, RuleParams(closed_fraction=0.15)) == (0.15 <= closed < 0.8)
 
 
+def test_a_push_on_the_cup_hand_is_no_pour_while_the_other_hand_holds_nothing() -> None:
+    """End to end the reaching left hand pressed on the held cup: its wrist load rose 3.2 N (more
+    than pour_change_n 2.5) with no bottle held, and the task ended as poured after three actions.
+    A fill needs the water to leave another held item."""
+    model = tea_model()
+    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, RuleParams(pour_change_n=2.5), confirm=1, confirm_poured=1)
+    items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)}
+    up = CUP_AT + [0, 0, 0.1]
+    g.update(Observation(0.0, items, {"larm": FREE_HANDS["larm"], "rarm": hand_at(CUP_AT, 1.0, 0.6)}))
+    for t in range(1, 7):  # lifted: the cup's 1 N baseline
+        g.update(Observation(float(t), items, {"larm": FREE_HANDS["larm"], "rarm": hand_at(up, 0.8, 0.6)}))
+    for t in range(7, 12):  # pushed
+        g.update(Observation(float(t), items, {"larm": FREE_HANDS["larm"], "rarm": hand_at(up, 4.0, 0.6)}))
+    assert Atom("grasp", ("rarm", "cup")) in g.state and Atom("poured", ("cup",)) not in g.state
+
+
 @pytest.mark.parametrize("values", [{"closed_fraction": 0.9}, {"closed_fraction": 0.0},
                                     {"closed_fraction": 0.15, "open_fraction": 0.2},
-                                    {"open_fraction": -0.1}, {"empty_fraction": 1.5}])
+                                    {"open_fraction": -0.1}, {"empty_fraction": 1.5},
+                                    {"pour_source_fraction": -0.5}, {"pour_source_fraction": float("nan")}])
 def test_inconsistent_gripper_fractions_are_refused_by_name(values: dict[str, float]) -> None:
-    with pytest.raises(InvalidValue, match="fraction"):
+    with pytest.raises(InvalidValue, match="_fraction"):
         RuleParams(**values)
 
 
 def test_an_item_hidden_by_an_empty_hand_keeps_its_atoms_until_the_hand_leaves() -> None:
     """The track of an item the hand is closing in on drifts (the hand hides it): within
     occluded_within_m of an empty hand it is not evidence; farther away it is."""
-    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    model = tea_model()
     g = SymbolGrounder(WORLD, model.all_atoms(), model.init, RuleParams(occluded_within_m=0.2), confirm=1)
     on = Atom("on", ("cup", "table"))
     drifted = CUP_AT + [0, 0, 0.08]
@@ -232,8 +266,10 @@ def test_an_item_hidden_by_an_empty_hand_keeps_its_atoms_until_the_hand_leaves()
 def test_a_moving_arm_s_load_is_not_weight() -> None:
     """Accelerating the arm loads the wrist (8-9 N seen while the other arm swung the torso): no
     pouring is sensed from it, nor does it enter the baseline."""
-    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
-    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, confirm=1, confirm_poured=1)
+    model = tea_model()
+    # a person fills the held cup: no other held item need lose the water
+    g = SymbolGrounder(WORLD, model.all_atoms(), model.init, RuleParams(pour_source_fraction=0.0), confirm=1,
+                       confirm_poured=1)
     items = {"plastic_bottle": ItemObservation(BOTTLE_AT), "cup": ItemObservation(CUP_AT)}
     up = CUP_AT + [0, 0, 0.1]
     g.update(Observation(0.0, items, {"rarm": hand_at(CUP_AT, 1.0, 0.6)}))
@@ -251,7 +287,7 @@ def test_a_moving_arm_s_load_is_not_weight() -> None:
 def test_a_track_sunk_into_the_table_is_not_evidence() -> None:
     """An arm in the line of sight pulled tracks 15 cm down into the table top: impossible, so the
     item's atoms keep their values; an item really lifted or moved off the table still counts."""
-    model = load_task((PDDL / "domain.pddl").read_text(), (PDDL / "problem.pddl").read_text())
+    model = tea_model()
     g = SymbolGrounder(WORLD, model.all_atoms(), model.init, confirm=1)
     on = Atom("on", ("plastic_bottle", "table"))
     g.update(Observation(0.0, {"plastic_bottle": ItemObservation(BOTTLE_AT - [0.06, 0.09, 0.16])}, FREE_HANDS))
