@@ -103,6 +103,22 @@ class ActionFailed(Exception):
     """The action cannot be carried out; the message says why (reported as "failed")."""
 
 
+def _plan_timing(plan: ArmMotionPlan, now: JointState | None = None) -> dict[str, float]:
+    """A plan's duration [s] and its fastest joint speed [rad/s] over its segments, the first one
+    from the joint state `now` when given (for the log)."""
+    times, q = np.asarray(plan.times_s), np.asarray(plan.positions)
+    if len(times) == 0:
+        return {}
+    start = q[:1]
+    if now is not None:
+        index = {n: i for i, n in enumerate(now.names)}
+        if all(n in index for n in plan.names):
+            start = np.array([[now.position[index[n]] for n in plan.names]])
+    steps = np.abs(np.diff(np.vstack([start, q]), axis=0))
+    dt = np.maximum(np.diff(np.concatenate([[0.0], times])), 1e-9)
+    return {"duration_s": round(float(times[-1]), 2), "peak_rad_s": round(float(np.max(steps / dt[:, None])), 2)}
+
+
 def _pose_msg(tool: np.ndarray) -> Pose:
     return Pose(np.asarray(tool[:3, 3], dtype=float), Rotation.from_matrix(tool[:3, :3]).as_quat())
 
@@ -512,7 +528,8 @@ class ExecutorActor(Actor):
                         **extra}, held=self._held_shapes(), obstacles=self._obstacles() if obstacles else ()),
                 timeout=float(self.params["ik_timeout_s"]), expected=ArmMotionPlan)
         self.log.info("ik_plan", side=side, kind=kind, feasible=plan.feasible, residual_m=round(plan.residual_m, 4),
-                      residual_rad=round(plan.residual_rad, 3), compute_s=round(plan.compute_time_s, 3))
+                      residual_rad=round(plan.residual_rad, 3), compute_s=round(plan.compute_time_s, 3),
+                      **_plan_timing(plan, self.joints))
         if not plan.feasible:
             raise ActionFailed(f"IK {kind} for the {side} arm is infeasible: {plan.reason}")
         return plan
