@@ -1,18 +1,21 @@
 """Joint-space trajectories for the upper body (torso, arms, head) with a speed scale, and grippers.
 
-A trajectory is a list of waypoints for some named joints; each segment is a min-jerk
-interpolation (zero velocity at every waypoint). Without explicit times a segment lasts so long
-that the fastest joint peaks at `speed_scale` times its actuator's velocity limit, as in the
-thesis' speed knob (7.2.2: every joint proportional to its maximum velocity, 0.1 to 1).
+A trajectory is a list of waypoints for some named joints. One waypoint is reached by a min-jerk
+segment; several are passed through by a monotone cubic, at rest only at the first and the last
+(sim/control/waypoints.py: easing each segment from rest to rest shook held items loose). Without
+explicit times a segment lasts so long that the fastest joint peaks at (at most) `speed_scale`
+times its actuator's velocity limit, as in the thesis' speed knob (7.2.2: every joint
+proportional to its maximum velocity, 0.1 to 1).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from domain.robot import talos
+from sim.control.waypoints import hermite, knot_velocities
 from sim.errors import BadCommand
 from sim.walking.swing import min_jerk
 
@@ -33,6 +36,11 @@ class JointTrajectory:
     joints: tuple[str, ...]
     times: np.ndarray
     positions: np.ndarray
+    velocities: np.ndarray = field(init=False, repr=False)
+    """At the waypoints [rad/s] (sim/control/waypoints.py)."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "velocities", knot_velocities(self.times, self.positions))
 
     @property
     def duration(self) -> float:
@@ -47,8 +55,12 @@ class JointTrajectory:
             return self.positions[-1].copy()
         k = int(np.searchsorted(self.times, t, side="right")) - 1
         t0, t1 = self.times[k], self.times[k + 1]
-        s = min_jerk((t - t0) / (t1 - t0))
-        return self.positions[k] + s * (self.positions[k + 1] - self.positions[k])
+        if len(self.times) == 2:  # one waypoint: min-jerk from rest to rest
+            s = min_jerk((t - t0) / (t1 - t0))
+            return self.positions[k] + s * (self.positions[k + 1] - self.positions[k])
+        q, _ = hermite((t - t0) / (t1 - t0), self.positions[k], self.positions[k + 1], self.velocities[k],
+                       self.velocities[k + 1], float(t1 - t0))
+        return q
 
 
 def make_trajectory(

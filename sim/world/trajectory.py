@@ -1,4 +1,5 @@
-"""Joint-trajectory commands: validation and a per-joint piecewise-cubic (smooth) reference player."""
+"""Joint-trajectory commands: validation and a per-joint cubic reference player (through the
+waypoints, at rest at the first and the last: sim/control/waypoints.py)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim.control.waypoints import hermite, knot_velocities
 from sim.errors import BadCommand, UnknownName
 
 
@@ -75,17 +77,16 @@ def validate_trajectory(
     return JointTrajectory(joints=joints, times=t, positions=p)
 
 
-def _smooth(s: float) -> tuple[float, float]:
-    """Cubic ease (zero velocity at both ends): value and derivative for s in [0, 1]."""
-    return 3 * s * s - 2 * s * s * s, 6 * s - 6 * s * s
-
-
 @dataclass
 class _Segment:
+    """One joint from q0 [rad] at t0 [s] to q1 at t1, with velocities v0, v1 [rad/s] there."""
+
     t0: float
     t1: float
     q0: float
     q1: float
+    v0: float = 0.0
+    v1: float = 0.0
 
 
 class ReferencePlayer:
@@ -104,12 +105,12 @@ class ReferencePlayer:
     def command(self, now: float, columns: Sequence[int], traj: JointTrajectory) -> None:
         """Start `traj` (already validated) at time `now` [s] on the given joint columns."""
         q_now, _ = self.sample(now)
+        times = np.concatenate([[now], now + np.asarray(traj.times, dtype=float)])
         for c, col in enumerate(columns):
-            segs: list[_Segment] = []
-            t_prev, q_prev = now, float(q_now[col])
-            for t, q in zip(traj.times, traj.positions[:, c], strict=True):
-                segs.append(_Segment(t_prev, now + float(t), q_prev, float(q)))
-                t_prev, q_prev = now + float(t), float(q)
+            q = np.concatenate([[q_now[col]], traj.positions[:, c]])
+            v = knot_velocities(times, q[:, None])[:, 0]
+            segs = [_Segment(float(times[k]), float(times[k + 1]), float(q[k]), float(q[k + 1]), float(v[k]),
+                             float(v[k + 1])) for k in range(len(times) - 1)]
             self._hold[col] = q_now[col]
             self._segments[col] = segs
         self._settle()
@@ -161,8 +162,8 @@ class ReferencePlayer:
             for seg in segs:
                 if now < seg.t1:
                     s = max(0.0, (now - seg.t0) / (seg.t1 - seg.t0))
-                    f, df = _smooth(s)
-                    q[col] = seg.q0 + (seg.q1 - seg.q0) * f
-                    dq[col] = (seg.q1 - seg.q0) * df / (seg.t1 - seg.t0)
+                    value, rate = hermite(s, np.float64(seg.q0), np.float64(seg.q1), np.float64(seg.v0),
+                                          np.float64(seg.v1), seg.t1 - seg.t0)
+                    q[col], dq[col] = float(value), float(rate)
                     break
         return q, dq

@@ -128,8 +128,12 @@ class Robot:
         return self.q()[:2] + np.array([forward, left])  # the robot faces +x here
 
 
-@pytest.mark.parametrize("seed", [0, 3])
-def test_both_hands_pick_and_the_bottle_is_poured_into_the_cup(seed: int) -> None:
+@pytest.mark.parametrize(("seed", "closer_m"), [(0, 0.0), (3, 0.0), (0, 0.04)])
+def test_both_hands_pick_and_the_bottle_is_poured_into_the_cup(seed: int, closer_m: float) -> None:
+    """`closer_m` [m]: the pour spots that much nearer the body, as when the pelvis has settled
+    back under a bent upper body (end to end it stood up to 9 cm behind the feet, 5 cm here):
+    passing each waypoint at rest, the cup's move under the bottle shook the bottle out of the
+    fingers there (the arms' servos rang at every stop)."""
     robot = Robot(seed)
     bottle, cup = ITEMS["plastic_bottle"], ITEMS["cup"]
     for side, item in (("right", "cup"), ("left", "plastic_bottle")):
@@ -145,7 +149,7 @@ def test_both_hands_pick_and_the_bottle_is_poured_into_the_cup(seed: int) -> Non
     _, c_off, c_rot = robot.grasps["cup"]
     refused = []
     for forward, left, height in SPOTS:  # the executor's pour, spot by spot
-        spot = np.append(robot.in_base(forward, left), height)
+        spot = np.append(robot.in_base(forward - closer_m, left), height)
         tool = bottle_placement(spot, robot.in_base(*EXECUTOR["pour_turned_from_m"]), b_off, b_rot, bottle, cup,
                                 np.array([0.0, 1.0]),
                                 POUR["tilt"], POUR["clearance"], POUR["pivot_up"])

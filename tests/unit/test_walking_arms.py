@@ -51,3 +51,14 @@ def test_bad_trajectories_are_rejected():
         make_trajectory(JOINTS, np.zeros(2), np.zeros((1, 3)), LIMITS)
     with pytest.raises(BadCommand, match="increasing"):
         make_trajectory(JOINTS, np.zeros(2), np.zeros((2, 2)), LIMITS, times=np.array([1.0, 0.5]))
+
+
+def test_inner_waypoints_are_passed_through_not_stopped_at():
+    """Three waypoints along a steady motion: at the inner ones the joints keep moving (each
+    segment eased from rest to rest made held items shake loose: sim/control/waypoints.py)."""
+    wp = np.array([[0.1, -0.1], [0.2, -0.2], [0.3, -0.3]])
+    traj = make_trajectory(JOINTS, np.zeros(2), wp, LIMITS, times=np.array([0.5, 1.0, 1.5]))
+    for t in (0.5, 1.0):
+        speed = (traj.sample(t + 1e-4) - traj.sample(t - 1e-4)) / 2e-4
+        np.testing.assert_allclose(speed, [0.2, -0.2], rtol=1e-3)
+    np.testing.assert_allclose(traj.sample(1e-4) - traj.sample(0.0), 0.0, atol=1e-6)  # from rest
