@@ -474,13 +474,14 @@ class ExecutorActor(Actor):
         """Plan with the motion kinds in order. While the other hand holds an item: first with that
         hand kept where it is (its arm makes up for the torso), then with the torso nearly still
         (the item is carried along), then free; a torso turn planned for one arm alone swung a held
-        cup 25 cm and lowered it onto the table edge in sim trials. The table is an obstacle then
-        (unless `obstacles` is given): end to end, the free way of a reach for a slid bottle bent the
-        torso and set the held cup down on the table."""
+        cup 25 cm and lowered it onto the table edge in sim trials. The table is then kept off the
+        held item (unless `obstacles` is given): end to end, the free way of a reach for a slid
+        bottle bent the torso and set the held cup down on the table; kept off the reaching arm
+        too, that reach was refused 6.8 mm short."""
         kinds = (kind,) if isinstance(kind, str) else tuple(kind)
         ways: list[dict[str, Any]] = [{}]
-        if self._other_hand_holds(side):
-            extra.setdefault("obstacles", True)
+        if self._other_hand_holds(side) and "obstacles" not in extra:
+            extra.update(obstacles=True, obstacles_for="held")
         if self._other_hand_holds(side) and not extra.keys() & {"torso_weight", "hold_other_hand", "move_torso"}:
             ways = [{"hold_other_hand": True}, {"torso_weight": float(self.params["holding_torso_weight"])}, {}]
         refused: ActionFailed | None = None

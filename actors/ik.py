@@ -11,7 +11,9 @@ The IK plans the motion the walking controller will make of it: that controller 
 (ground position and height) where it is and the pelvis upright, balancing with its legs, so the
 IK does too (`com_mode` "hold", `upright_base`); with the IK's free whole-body balance (CoM anywhere
 in the support polygon, pelvis free to roll and turn) hands landed 18-40 mm off in the sim, with
-these 4-7 mm. Items the hands hold (`ArmMotionRequest.held`) are collision bodies of the IK.
+these 4-7 mm. Items the hands hold (`ArmMotionRequest.held`) are collision bodies of the IK;
+obstacles (`ArmMotionRequest.obstacles`) are kept off every link and held item, or with
+`obstacles_for` "held" off the held items only.
 """
 
 from __future__ import annotations
@@ -55,6 +57,10 @@ OVERRIDES = ("n_collision", "n_traj", "n_max", "margin_m", "time_limit_s", "tors
              "hold_other_hand", "com_mode",
              "upright_base", "max_base_shift_m", "accept_position_m", "accept_rotation_rad", "restarts")
 """IkParams fields a request may set for itself (docs/ik.md)."""
+OBSTACLES_FOR = ("all", "held")
+"""What a request's obstacles are kept off (its `obstacles_for` parameter): every robot link and
+held item ("all", the default), or the held items only ("held": a hand may reach down to a table
+a held cup must not be set down on)."""
 
 
 class IkActor(Actor):
@@ -115,6 +121,9 @@ class IkActor(Actor):
         speed = float(request.params.get("speed", self.params["speed"]))
         if not 0.1 <= speed <= 1.0:
             return bad(f"speed must be a fraction of the maximum in [0.1, 1], got {speed}")
+        obstacles_for = request.params.get("obstacles_for", "all")
+        if obstacles_for not in OBSTACLES_FOR:
+            return bad(f"obstacles_for must be one of {', '.join(OBSTACLES_FOR)}, got {obstacles_for!r}")
         try:
             held = tuple(_held_item(h) for h in request.held)
             obstacles = tuple(_obstacle(b) for b in request.obstacles)
@@ -123,7 +132,8 @@ class IkActor(Actor):
         q_init = configuration(self.robot, self.joints.names, self.joints.position, self.base.pose.position,
                                self.base.pose.orientation)
         target = pin.SE3(pose_matrix(request.target.position, request.target.orientation))
-        plan = await self.run_blocking(self._solve, request, q_init, target, params, speed, held, obstacles)
+        plan = await self.run_blocking(self._solve, request, q_init, target, params, speed, held, obstacles,
+                                       obstacles_for == "held")
         if isinstance(plan, str):
             return self._infeasible(plan)
         self.counters["plans_feasible" if plan.feasible else "plans_infeasible"] += 1
@@ -156,12 +166,13 @@ class IkActor(Actor):
 
     def _solve(self, request: ArmMotionRequest, q_init: np.ndarray, target: pin.SE3, params: IkParams,
                speed: float, held: tuple[HeldItem, ...] = (),
-               obstacles: tuple[BoxObstacle, ...] = ()):  # type: ignore[no-untyped-def]
+               obstacles: tuple[BoxObstacle, ...] = (), held_only: bool = False):  # type: ignore[no-untyped-def]
         try:
-            problem = motion_problem(request.kind, request.arm, target, q_init, held, obstacles,
+            problem = motion_problem(request.kind, request.arm, target, q_init, held, () if held_only else obstacles,
                                      tilt_axis=request.params.get("tilt_axis"),
                                      lift_m=float(request.params.get("lift_m", 0.05)),
-                                     tilt_rad=float(request.params.get("tilt_rad", 1.2)))
+                                     tilt_rad=float(request.params.get("tilt_rad", 1.2)),
+                                     held_obstacles=obstacles if held_only else ())
             return plan_motion(problem, params, speed)
         except DomainError as exc:
             return str(exc)

@@ -320,10 +320,11 @@ def _environment(s: WholeBodySolver, obstacles: object) -> Environment | None:
     return Environment(items, s.ik.collision, _radii(s)) if items else None
 
 
-def _held_items(s: WholeBodySolver, held: object, env: Environment | None) -> HeldItems | None:
+def _held_items(s: WholeBodySolver, held: object, env: Environment | None, held_obstacles: object = ()) -> HeldItems | None:
     items = _sequence_of(held, HeldItem, "held")
+    boxes = (*(env.obstacles if env else ()), *_sequence_of(held_obstacles, BoxObstacle, "held_obstacles"))
     try:
-        return HeldItems(items, s.ik, _radii(s), env.obstacles if env else ()) if items else None
+        return HeldItems(items, s.ik, _radii(s), boxes) if items else None
     except IkInputError as err:
         raise _Answer(Infeasibility.INVALID_INPUT, str(err)) from None
 
@@ -378,7 +379,7 @@ def _solve_reach_once(problem: ReachProblem, params: IkParams) -> IkResult:
         hand, q_full = _prepare(s.ik, problem.arm, problem.frame, problem.q_init)
         target = _check_target(problem.target, "target")
         env = _environment(s, problem.obstacles)
-        held = _held_items(s, getattr(problem, "held", ()), env)
+        held = _held_items(s, getattr(problem, "held", ()), env, getattr(problem, "held_obstacles", ()))
     except _Answer as answer:
         try:
             fallback = _check_q(s.ik, problem.q_init)
@@ -406,7 +407,7 @@ def _solve_trajectory_once(problem: TrajectoryProblem, params: IkParams) -> Traj
     try:
         hand, q_full = _prepare(s.ik, problem.arm, problem.frame, problem.q_init)
         env = _environment(s, problem.obstacles)
-        held = _held_items(s, getattr(problem, "held", ()), env)
+        held = _held_items(s, getattr(problem, "held", ()), env, getattr(problem, "held_obstacles", ()))
         try:
             targets = sample_path(problem.path, params.n_traj)
         except (IkInputError, AttributeError, TypeError, ValueError) as err:

@@ -23,7 +23,9 @@ class ReachProblem:
     frame: 'tool' for the grasp centre of the arm's hand, or a frame name of the arm's chain.
     obstacles: static boxes (table top, door leaf) every robot link must keep `margin_m` from.
     held: items in the hands (at most one each), which must keep `margin_m` from the body, the
-        other arm and each other (their own hand holds them).
+        other arm and each other (their own hand holds them), and from the obstacles.
+    held_obstacles: boxes only the held items must keep `margin_m` from (a table the reaching
+        hand goes down to, under a held cup that must not be set down on it).
     """
 
     arm: str
@@ -32,6 +34,7 @@ class ReachProblem:
     frame: str = "tool"
     obstacles: tuple[BoxObstacle, ...] = ()
     held: tuple[HeldItem, ...] = ()
+    held_obstacles: tuple[BoxObstacle, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -44,3 +47,4 @@ class TrajectoryProblem:
     frame: str = "tool"
     obstacles: tuple[BoxObstacle, ...] = ()
     held: tuple[HeldItem, ...] = ()
+    held_obstacles: tuple[BoxObstacle, ...] = ()

@@ -83,3 +83,5 @@ async def test_unreachable_and_bad_requests_are_answered_clearly(router: Bus, ac
         await ask(router, far, n_collision=-3)
     with pytest.raises(ServiceError, match="speed"):
         await ask(router, far, speed=5.0)
+    with pytest.raises(ServiceError, match="obstacles_for must be one of all, held"):
+        await ask(router, far, obstacles_for="links")

@@ -11,6 +11,7 @@ from ik_support import full_fk, standing_q
 
 from domain.execution.geometry import ITEMS, nominal_hold, side_grasp
 from domain.ik import (
+    BoxObstacle,
     HeldItem,
     IkInputError,
     IkParams,
@@ -123,6 +124,29 @@ def test_the_walking_controllers_balance_keeps_the_pelvis_upright_and_the_com_st
             assert np.allclose(after.com[0], before.com[0], atol=1e-3)  # ground position and height
         else:
             assert turn > 5e-3  # the free whole-body IK rolls the pelvis: what the walker does not do
+
+
+def test_a_box_kept_off_the_held_items_only_lets_the_empty_hand_down_to_it(holding: np.ndarray) -> None:
+    """`held_obstacles`: the held cup is kept off a slab just over it, while the other hand may go
+    into a box kept off the held items only (as a hand reaches down to a table a held cup must not
+    be set down on)."""
+    cup = held("cup", "right")
+    over_cup = centre_of(holding, cup) + [0.0, 0.0, ITEMS["cup"].half_height_m + 0.05]  # 3 cm clear
+    slab = BoxObstacle(pin.SE3(np.eye(3), over_cup), (0.08, 0.08, 0.02), "slab")
+    right = frame_pose(holding, "right")
+    up = pin.SE3(right.rotation, right.translation + [0.0, 0.0, 0.05])
+    free = solve_reach(ReachProblem("right", up, holding, held=(cup,)), WALKER)
+    assert free.feasible, free.message  # without the slab the cup goes up into where it is
+    kept = solve_reach(ReachProblem("right", up, holding, held=(cup,), held_obstacles=(slab,)), WALKER)
+    assert not kept.feasible and "slab" in kept.message
+
+    left = frame_pose(holding, "left")
+    target = pin.SE3(left.rotation, left.translation + [0.05, 0.0, 0.0])
+    box = BoxObstacle(pin.SE3(np.eye(3), target.translation), (0.03, 0.03, 0.03), "shelf")
+    links = solve_reach(ReachProblem("left", target, holding, held=(cup,), obstacles=(box,)), WALKER)
+    assert not links.feasible  # kept off every link, the hand cannot go there
+    items = solve_reach(ReachProblem("left", target, holding, held=(cup,), held_obstacles=(box,)), WALKER)
+    assert items.feasible, items.message
 
 
 def test_a_still_torso_keeps_its_joints(holding: np.ndarray) -> None:
