@@ -25,7 +25,6 @@ given point is the item: prior knowledge, like the grounding's table). The pure 
 from __future__ import annotations
 
 import asyncio
-import contextlib
 import math
 import time
 from typing import Any, ClassVar
@@ -160,6 +159,7 @@ class ExecutorActor(Actor):
         "speed": 0.5,
         "holding_speed": 0.3,
         "settle_s": 0.3,
+        "stop_within_s": 2.0,
         "lift_fallback_m": [0.1, 0.05],
         "perception_timeout_s": 5.0,
         "symbols_within_s": 1.5,
@@ -272,27 +272,35 @@ class ExecutorActor(Actor):
         task, cmd = self.current, self.current_cmd
         if task is None or task.done():
             return
-        task.cancel()
-        with contextlib.suppress(asyncio.CancelledError):
-            await task
+        await self._cancel_until_done(task, float(self.params["stop_within_s"]))
         if cmd is not None:
             self._report(cmd, "stopped", self.current_clock, reason)
+
+    async def _cancel_until_done(self, task: asyncio.Task[Any], within_s: float) -> bool:
+        """Cancel `task` again every 50 ms until it has ended (a cancellation can be lost where the
+        action awaits: bus/waiting.py), for at most `within_s` [s]; whether it ended."""
+        deadline = time.monotonic() + within_s
+        while not task.done():
+            task.cancel()
+            await asyncio.wait({task}, timeout=min(0.05, max(0.0, deadline - time.monotonic())))
+            if time.monotonic() >= deadline:
+                break
+        if not task.done():
+            self.log.error("action_not_stopped", task=task.get_name(), within_s=within_s)
+        return task.done()
 
     async def _on_stop(self, stop: StopCommand) -> None:
         received = time.monotonic()
         task = self.current
         if task is not None and not task.done():
-            task.cancel()
             # let the cancelled action unwind first, so none of its commands can follow the hold
-            with contextlib.suppress(asyncio.CancelledError, Exception):
-                await asyncio.wait_for(asyncio.shield(task), 0.05)
+            await self._cancel_until_done(task, 0.05)
         await self._halt_arms(stop.reason or "stop")
         self.last_stop_latency_s = time.monotonic() - received
         self.counters["stops"] += 1
         self.log.info("stopped", reason=stop.reason, latency_ms=round(self.last_stop_latency_s * 1e3, 1))
-        if task is not None and not task.done():
-            with contextlib.suppress(asyncio.CancelledError):
-                await task
+        if task is not None and not task.done() and not await self._cancel_until_done(task, float(self.params["stop_within_s"])):
+            await self._halt_arms(f"{stop.reason or 'stop'} (again: the action had not ended)")
         if self.current_cmd is not None and task is not None:
             self._report(self.current_cmd, "stopped", self.current_clock,
                          f"stopped ({stop.reason}); arms held {self.last_stop_latency_s * 1e3:.0f} ms after the stop")

@@ -17,6 +17,7 @@ import numpy as np
 
 from bus import keys as K
 from bus.session import wall_stamp
+from bus.waiting import at_most
 from domain.execution.stand import (
     arrived,
     feet_pose,
@@ -153,7 +154,7 @@ class StandWalk:
                 self._standing.set()
                 raise WalkFailed(f"the walk was refused: {ack.detail}")  # type: ignore[attr-defined]
             try:
-                await asyncio.wait_for(self._standing.wait(), p.walk_timeout_s)
+                await at_most(self._standing.wait(), p.walk_timeout_s)  # a stop's cancellation is never lost
             except TimeoutError as exc:
                 raise WalkFailed(f"the walk {command_id} did not end in {p.walk_timeout_s} s") from exc
             await asyncio.sleep(0.5)  # the odometry settles with the robot standing

@@ -21,6 +21,7 @@ from bus.config import BusConfig
 from bus.errors import BusError, CodecError, RequestTimeout, ServiceError, ServiceUnavailable
 from bus.inbox import Inbox, InboxClosed
 from bus.keys import Keys
+from bus.waiting import at_most
 from domain.messages import ErrorReply, Stamp
 
 RequestHandler = Callable[[Any], Awaitable[Any]]
@@ -273,7 +274,7 @@ class Bus:
             target=zenoh.QueryTarget.BEST_MATCHING,
         )
         try:
-            received = await asyncio.wait_for(done, timeout + 0.5)
+            received = await at_most(done, timeout + 0.5)
         except TimeoutError:
             raise RequestTimeout(f"no reply from {key} within {timeout:.3g} s") from None
         if not received:
