@@ -21,6 +21,7 @@ from actors.runner import main_for
 from bus import keys as K
 from bus.session import wall_stamp
 from domain.grounding.grounder import HandObservation, ItemObservation, Observation, SymbolGrounder
+from domain.grounding.holding import gripper_holds_something
 from domain.grounding.rules import RuleParams
 from domain.grounding.world import tea_world
 from domain.messages import JointState, ObjectPose, PoseStamped, SymbolState, Wrench
@@ -76,6 +77,8 @@ class GroundingActor(Actor):
         self.baseline: dict[str, list[float]] = {"left": [], "right": []}
         self.last_publish = -math.inf
         self.pending_changes: set[str] = set()
+        self.unsensed: set[str] = set()  # arms whose closed gripper's missing grasp was logged
+        self.unobserved: dict[str, int] = {}  # ticks each arm has gone unobserved (no wrist force baseline)
         self._out = self.publisher(K.SYMBOL_STATE)
         self.subscribe(K.OBJECT_POSE.format(name="*"), ObjectPose, self._on_object, capacity=256)
         self.subscribe(K.SENSOR_JOINT_STATE, JointState, self._on_joints, latest_only=True)
@@ -119,6 +122,31 @@ class GroundingActor(Actor):
             hands[arm] = HandObservation(poses[side][0], closed, load, poses[side][1], moving)
         return hands
 
+    def _note_unsensed_grasps(self, hands: dict[str, HandObservation], holds: dict[str, Any], now: float) -> None:
+        """Log once per closing why a gripper closed on something holds nothing (for a failed run's
+        logs: once a closed hand's grasp was never sensed and the task re-grasped)."""
+        p = self.grounder.params
+        for arm in tea_world().arms:
+            missing = arm not in hands and self.joints is not None and self.base is not None
+            self.unobserved[arm] = self.unobserved.get(arm, 0) + 1 if missing else 0
+            if self.unobserved[arm] == int(5 * float(self.params["rate_hz"])):  # 5 s with the robot state, no wrist force
+                self.log.warning("hand_not_observed", arm=arm, wrench_samples={k: len(v) for k, v in self.baseline.items()},
+                                 time_s=now)
+        for arm, hand in hands.items():
+            closed = gripper_holds_something(hand.gripper_closed, p)
+            if arm in holds or not closed:
+                self.unsensed.discard(arm)
+                continue
+            if arm in self.unsensed:
+                continue
+            self.unsensed.add(arm)
+            seen = {name: round(float(np.linalg.norm(pos - np.asarray(hand.position))), 3)
+                    for name, pos in self.grounder.last_seen.items()}
+            self.log.info("grasp_not_sensed", arm=arm, closed=round(hand.gripper_closed, 3), load_n=round(hand.load_n, 2),
+                          min_load_n=p.min_load_n, item_distances_m=seen, hold_distance_m=p.hold_distance_m,
+                          tracked={n: [round(float(v), 3) for v in o.position] + [o.valid] for n, o in self.items.items()},
+                          time_s=now)
+
     def _tick(self) -> None:
         now = self.joints.stamp.robot_time_s if self.joints else wall_stamp().robot_time_s
         hands = self._hands()
@@ -133,6 +161,7 @@ class GroundingActor(Actor):
                               baseline_n=after[arm].baseline_n if arm in after else None,
                               closed=round(hand.gripper_closed, 3) if hand else None,
                               load_n=round(hand.load_n, 2) if hand else None, time_s=now)
+        self._note_unsensed_grasps(hands, after, now)
         if any(a.predicate == "on" for a in changed):
             self.log.info("on_sensed", items={n: [round(float(v), 3) for v in o.position] + [o.valid] for n, o in self.items.items()},
                           hands={arm: [round(float(v), 3) for v in h.position] for arm, h in hands.items()}, time_s=now)

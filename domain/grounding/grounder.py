@@ -85,6 +85,11 @@ class SymbolGrounder:
         """What each hand (PDDL arm name) holds now, by proprioception."""
         return dict(self._holds)
 
+    @property
+    def last_seen(self) -> dict[str, np.ndarray]:
+        """Where each item was last seen by a trusted track [m] (held items: where the hand has them)."""
+        return {name: position.copy() for name, position in self._last_seen.items()}
+
     def sensed_time(self, atom: Atom) -> float:
         """When the atom's truth value was last confirmed by an observation [s] (nan: never)."""
         return self._sensed[atom]
