@@ -290,17 +290,21 @@ class ExecutorActor(Actor):
         return task.done()
 
     async def _on_stop(self, stop: StopCommand) -> None:
+        """Cancel the action and hold the arms at once; once the action has ended, hold them again
+        (a command of the dying action may have reached the robot after the first hold). Waiting
+        for the action to end before the first hold made one stop take 58 ms end to end."""
         received = time.monotonic()
         task = self.current
-        if task is not None and not task.done():
-            # let the cancelled action unwind first, so none of its commands can follow the hold
-            await self._cancel_until_done(task, 0.05)
+        running = task is not None and not task.done()
+        if running:
+            task.cancel()
         await self._halt_arms(stop.reason or "stop")
         self.last_stop_latency_s = time.monotonic() - received
         self.counters["stops"] += 1
         self.log.info("stopped", reason=stop.reason, latency_ms=round(self.last_stop_latency_s * 1e3, 1))
-        if task is not None and not task.done() and not await self._cancel_until_done(task, float(self.params["stop_within_s"])):
-            await self._halt_arms(f"{stop.reason or 'stop'} (again: the action had not ended)")
+        if running:
+            await self._cancel_until_done(task, float(self.params["stop_within_s"]))
+            await self._halt_arms(f"{stop.reason or 'stop'} (again, the action ended)")
         if self.current_cmd is not None and task is not None:
             self._report(self.current_cmd, "stopped", self.current_clock,
                          f"stopped ({stop.reason}); arms held {self.last_stop_latency_s * 1e3:.0f} ms after the stop")
