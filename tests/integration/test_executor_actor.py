@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import os
 import time
 
 import numpy as np
@@ -141,6 +142,9 @@ async def test_a_stop_ends_the_walk_to_the_table_at_the_next_breakpoint(router: 
                       "phases_after_stop": seen}))
 
 
+@pytest.mark.skipif(not os.environ.get("HYOKA_TEA_E2E"), reason=(
+    "the robot fell now and then on a walk resumed from a stopped (staggered) stance before session 6 "
+    "(docs/executor.md, 'State'); `make e2e` runs this (HYOKA_TEA_E2E=1)"))
 async def test_after_a_stopped_walk_the_next_reach_walks_on_to_the_stand_pose(router: Bus, actors: ActorProcesses) -> None:
     statuses, truths, _, halted, seen = await stop_the_walk(router, actors)
     router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=2, name="reach_grasp", args=("rarm", "cup", "table")))
