@@ -64,9 +64,9 @@ TASK_TIMEOUT_S = 150.0
 pytestmark = [pytest.mark.slow]
 completes = pytest.mark.skipif(
     not os.environ.get("HYOKA_TEA_E2E"),
-    reason="the tea task completes in nearly every run but not in all (81 of 84 end-to-end test runs on "
-           "session 6's code; docs/executor.md, 'State': an item slipping out of the fingers); "
-           "`make e2e` runs these (HYOKA_TEA_E2E=1)",
+    reason="the tea task completes in nearly every run but not in all (54 of 54 make e2e runs on session 7's "
+           "code, but a clean-clone make test with them failed once: a cup knocked off the table at the grasp, "
+           "chased, the robot fell; docs/executor.md, 'State'); `make e2e` runs these (HYOKA_TEA_E2E=1)",
 )
 """The tests that need the whole task to complete; the bad-goal test runs always."""
 
