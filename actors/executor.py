@@ -61,6 +61,7 @@ from domain.execution import (
     translated,
 )
 from domain.execution.heading import heading_axes, in_heading
+from domain.execution.plan_speed import plan_speed
 from domain.execution.pouring import bottle_placement, cup_spot, tilted_top, upright_hold_tool
 from domain.execution.stand import arrived, stand_pose
 from domain.grounding.world import tea_world
@@ -100,22 +101,6 @@ slid 58 mm in the fingers in the sim), else in joint space."""
 
 class ActionFailed(Exception):
     """The action cannot be carried out; the message says why (reported as "failed")."""
-
-
-def _plan_timing(plan: ArmMotionPlan, now: JointState | None = None) -> dict[str, float]:
-    """A plan's duration [s] and its fastest joint speed [rad/s] over its segments, the first one
-    from the joint state `now` when given (for the log)."""
-    times, q = np.asarray(plan.times_s), np.asarray(plan.positions)
-    if len(times) == 0:
-        return {}
-    start = q[:1]
-    if now is not None:
-        index = {n: i for i, n in enumerate(now.names)}
-        if all(n in index for n in plan.names):
-            start = np.array([[now.position[index[n]] for n in plan.names]])
-    steps = np.abs(np.diff(np.vstack([start, q]), axis=0))
-    dt = np.maximum(np.diff(np.concatenate([[0.0], times])), 1e-9)
-    return {"duration_s": round(float(times[-1]), 2), "peak_rad_s": round(float(np.max(steps / dt[:, None])), 2)}
 
 
 def _pose_msg(tool: np.ndarray) -> Pose:
@@ -366,6 +351,15 @@ class ExecutorActor(Actor):
                     raise ActionFailed(f"no robot state (joint state and odometry) within {self.params['perception_timeout_s']} s")
                 await asyncio.sleep(0.05)
 
+    def _joint_values(self, names: tuple[str, ...]) -> np.ndarray | None:
+        """The measured positions [rad] of `names`, None when the joint state lacks one."""
+        if self.joints is None:
+            return None
+        index = {n: i for i, n in enumerate(self.joints.names)}
+        if not all(n in index for n in names):
+            return None
+        return np.array([self.joints.position[index[n]] for n in names])
+
     def _q(self) -> np.ndarray:
         if self.joints is None or self.base is None:
             raise ActionFailed("no robot state yet (joint state and odometry)")
@@ -542,7 +536,7 @@ class ExecutorActor(Actor):
                 timeout=float(self.params["ik_timeout_s"]), expected=ArmMotionPlan)
         self.log.info("ik_plan", side=side, kind=kind, feasible=plan.feasible, residual_m=round(plan.residual_m, 4),
                       residual_rad=round(plan.residual_rad, 3), compute_s=round(plan.compute_time_s, 3),
-                      **_plan_timing(plan, self.joints))
+                      **plan_speed(plan.times_s, plan.positions, self._joint_values(plan.names)))
         if not plan.feasible:
             raise ActionFailed(f"IK {kind} for the {side} arm is infeasible: {plan.reason}")
         return plan

@@ -111,7 +111,7 @@ class GroundingActor(Actor):
         poses = hand_poses(self.robot, q)
         index = {name: i for i, name in enumerate(self.joints.names)}
         hands = {}
-        for arm, side in tea_world().arms.items():
+        for arm, side in self.grounder.world.arms.items():
             if side not in self.wrist_norm or len(self.baseline[side]) < BASELINE_SAMPLES:
                 continue
             grip = self.joints.position[index[talos.GRIPPER_JOINTS[side]]] if talos.GRIPPER_JOINTS[side] in index else 0.0
@@ -126,7 +126,7 @@ class GroundingActor(Actor):
         """Log once per closing why a gripper closed on something holds nothing (for a failed run's
         logs: once a closed hand's grasp was never sensed and the task re-grasped)."""
         p = self.grounder.params
-        for arm in tea_world().arms:
+        for arm in self.grounder.world.arms:
             missing = arm not in hands and self.joints is not None and self.base is not None
             self.unobserved[arm] = self.unobserved.get(arm, 0) + 1 if missing else 0
             if self.unobserved[arm] == int(5 * float(self.params["rate_hz"])):  # 5 s with the robot state, no wrist force

@@ -106,11 +106,11 @@ class ReferencePlayer:
         """Start `traj` (already validated) at time `now` [s] on the given joint columns."""
         q_now, _ = self.sample(now)
         times = np.concatenate([[now], now + np.asarray(traj.times, dtype=float)])
+        q = np.vstack([q_now[list(columns)], traj.positions])
+        v = knot_velocities(times, q)
         for c, col in enumerate(columns):
-            q = np.concatenate([[q_now[col]], traj.positions[:, c]])
-            v = knot_velocities(times, q[:, None])[:, 0]
-            segs = [_Segment(float(times[k]), float(times[k + 1]), float(q[k]), float(q[k + 1]), float(v[k]),
-                             float(v[k + 1])) for k in range(len(times) - 1)]
+            segs = [_Segment(float(times[k]), float(times[k + 1]), float(q[k, c]), float(q[k + 1, c]), float(v[k, c]),
+                             float(v[k + 1, c])) for k in range(len(times) - 1)]
             self._hold[col] = q_now[col]
             self._segments[col] = segs
         self._settle()

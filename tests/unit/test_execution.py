@@ -257,3 +257,11 @@ def test_an_item_standing_on_a_support_has_its_height_from_the_support(dz: float
     assert math.isclose(out[2], standing if abs(tracked[2] - standing) <= 0.04 else tracked[2], abs_tol=1e-12)
     with pytest.raises(ExecutionError, match="tolerance_m"):
         standing_on(tracked, bottle, 0.72, -1.0)
+
+
+def test_a_plans_speed_counts_the_first_segment_from_where_the_joints_are() -> None:
+    from domain.execution.plan_speed import plan_speed
+    times, q = np.array([0.5, 1.0]), np.array([[0.1, 0.0], [0.2, 0.0]])
+    assert plan_speed(times, q) == {"duration_s": 1.0, "peak_rad_s": 0.2}
+    assert plan_speed(times, q, np.array([-0.4, 0.0])) == {"duration_s": 1.0, "peak_rad_s": 1.0}
+    assert plan_speed(np.zeros(0), np.zeros((0, 2))) == {}
