@@ -27,6 +27,7 @@ from __future__ import annotations
 import asyncio
 import math
 import time
+from collections.abc import Callable
 from typing import Any, ClassVar
 
 import numpy as np
@@ -126,9 +127,9 @@ class ExecutorActor(Actor):
         "corrections": 2,
         "correct_below_m": 0.015,
         "grasp_standoff_m": {"plastic_bottle": 0.012, "cup": 0.012},
-        "grasp_corrections": 1,
+        "grasp_corrections": 2,
         "empty_closure": 0.8,
-        "grasp_correct_below_m": 0.015,
+        "grasp_correct_below_m": 0.006,
         "compensation": 0.0,
         "pour_spots": [[0.46, -0.05, 0.85], [0.5, -0.05, 0.85], [0.46, -0.1, 0.85], [0.5, 0.0, 0.85],
                        [0.46, -0.05, 0.9]],
@@ -401,16 +402,25 @@ class ExecutorActor(Actor):
             raise ActionFailed(f"{name!r} was never tracked")
         return np.asarray(seen[1].pose.position, dtype=float)
 
-    async def _item(self, name: str, clock: PmeClock) -> np.ndarray:
-        """The latest tracked centre of `name` [m]; waits (perception time) for a fresh one."""
+    async def _item(self, name: str, clock: PmeClock,
+                    accept: Callable[[np.ndarray], np.ndarray | None] | None = None, what: str = "") -> np.ndarray:
+        """The latest tracked centre of `name` [m]; waits (perception time) for a fresh one, one
+        that `accept` takes when given (it maps a tracked centre to the centre to use, or None;
+        `what` says what it asks for in the error)."""
         with clock.phase("perception"):
             deadline = time.monotonic() + float(self.params["perception_timeout_s"])
-            while (pose := self._latest(name)) is None:
+            last: np.ndarray | None = None
+            while True:
+                if (pose := self._latest(name)) is not None:
+                    last = np.asarray(pose.pose.position, dtype=float)
+                    centre = last if accept is None else accept(last)
+                    if centre is not None:
+                        return centre
                 if time.monotonic() > deadline:
-                    raise ActionFailed(f"no fresh tracked pose of {name!r} within "
-                                       f"{self.params['perception_timeout_s']} s")
+                    seen = "" if last is None else f" (last tracked at {np.round(last, 3).tolist()})"
+                    raise ActionFailed(f"no fresh tracked pose of {name!r}{' ' + what if what else ''} within "
+                                       f"{self.params['perception_timeout_s']} s{seen}")
                 await asyncio.sleep(0.02)
-            return np.asarray(pose.pose.position, dtype=float)
 
     def _held(self, item: str, side: str) -> np.ndarray:
         """Where a held item's centre is [m]: the hand's pose plus the offset seen at the grasp
@@ -596,6 +606,7 @@ class ExecutorActor(Actor):
             plan = await self._plan(side, kinds, target, clock, **extra)
         with clock.phase("execution"):
             ends = await self._send(plan, f"{stage}-{a.item}")
+        not_standing = 0
         while self._sim_time() < ends:
             with clock.phase("execution"):
                 await asyncio.sleep(feedback.period_s)
@@ -603,9 +614,15 @@ class ExecutorActor(Actor):
             if latest is None:
                 continue
             now = self._standing(a, latest.pose.position)
+            if now is None:  # not a pose of the item where it stands: not followed (the on-condition
+                # (on item support) is the grounding's to judge; a track sliding off the bottle was followed once)
+                self._not_standing(a, latest.pose.position, stage, first=not_standing == 0)
+                not_standing += 1
+                continue
             if target_moved(centre, now, feedback, replans):
                 self.log.info("replan_reach", item=a.item, stage=stage, moved_m=round(float(np.linalg.norm(now - centre)), 3),
-                              replans=replans + 1)
+                              replans=replans + 1, tracked=np.round(np.asarray(latest.pose.position, dtype=float), 3).tolist(),
+                              state=latest.state)
                 moved = translated(target, now - centre)  # the same grasp, moved with the item
                 replans += 1
                 try:
@@ -620,10 +637,19 @@ class ExecutorActor(Actor):
         await self._wait_until(ends + float(self.params["settle_s"]), clock)
         return target, centre, replans
 
-    def _standing(self, a: ReachGrasp, position: np.ndarray) -> np.ndarray:
-        """A tracked centre [m] of the item to grasp, its height from the support it stands on."""
+    def _standing(self, a: ReachGrasp, position: np.ndarray) -> np.ndarray | None:
+        """A tracked centre [m] of the item to grasp, its height from the support it stands on; None
+        when the tracked height is more than `standing_within_m` off standing there."""
         return standing_on(np.asarray(position, dtype=float), ITEMS[a.item], self.world.supports[a.support].top_z,
                            float(self.params["standing_within_m"]))
+
+    def _not_standing(self, a: ReachGrasp, position: np.ndarray, stage: str, first: bool = True) -> None:
+        """Count a tracked pose of the item to grasp that is not standing on its support (log the
+        first of a motion)."""
+        self.counters["tracks_not_standing"] += 1
+        if first:
+            self.log.info("track_not_standing", item=a.item, support=a.support, stage=stage,
+                          tracked=np.round(np.asarray(position, dtype=float), 3).tolist())
 
     async def _go_home(self, side: str, clock: PmeClock) -> None:
         """Bring the arm (and the torso, unless the other hand holds an item the torso carries) back
@@ -679,7 +705,7 @@ class ExecutorActor(Actor):
         feedback = FeedbackParams(float(self.params["replan_threshold_m"]), int(self.params["max_replans"]),
                                   float(self.params["feedback_period_s"]))
         back = float(self.params["pregrasp_m"])
-        centre = self._standing(a, await self._item(a.item, clock))
+        centre = await self._item(a.item, clock, lambda c: self._standing(a, c), f"standing on {a.support}")
         grasp = side_grasp(centre, item, side, self._viewer_xy())
         # stand off along the approach: a hand 1.5 cm too deep, low or aside pushed the bottle over
         # (sim trials), one 1.5 cm short of the centre held it; tool +z points back along the approach
@@ -701,7 +727,7 @@ class ExecutorActor(Actor):
         latest = self._latest(a.item)
         if latest is not None:
             now = self._standing(a, latest.pose.position)
-            if retarget(centre, now, float(self.params["retarget_above_m"]), 2 * feedback.threshold_m):
+            if now is not None and retarget(centre, now, float(self.params["retarget_above_m"]), 2 * feedback.threshold_m):
                 self.log.info("pregrasp_retarget", item=a.item, moved_m=round(float(np.linalg.norm(now - centre)), 3))
                 centre, pre = now, pregrasp(now)
         aim = pre

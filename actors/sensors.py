@@ -18,8 +18,8 @@ from bus import keys as K
 from bus.session import wall_stamp
 from domain.messages import JointState, PointCloud, PoseStamped
 from domain.perception.clouds import (
-    PoseHistory,
     SweepAccumulator,
+    TimedHistory,
     crop_above,
     pose_matrix,
     transform,
@@ -45,7 +45,8 @@ class SensorsActor(Actor):
 
     async def setup(self) -> None:
         self.robot = await self.run_blocking(load_talos)
-        self.poses = PoseHistory()
+        self.poses = TimedHistory()
+        self.joint_positions = TimedHistory(horizon_s=2.0)  # by robot time: the camera placed as it was
         self.sweep = SweepAccumulator(float(self.params["sweep_s"]))
         self.joints: JointState | None = None
         self.last_camera = -math.inf
@@ -62,6 +63,7 @@ class SensorsActor(Actor):
 
     def _on_joints(self, joints: JointState) -> None:
         self.joints = joints
+        self.joint_positions.add(joints.stamp.robot_time_s, np.asarray(joints.position, dtype=float))
 
     def _on_laser(self, cloud: PointCloud) -> None:
         base = self.poses.at(cloud.stamp.robot_time_s)
@@ -87,12 +89,19 @@ class SensorsActor(Actor):
         now = cloud.stamp.robot_time_s
         if now - self.last_camera < 1.0 / float(self.params["camera_hz"]) - 1e-6:
             return
-        base = self.poses.at(now)
-        if base is None or self.joints is None:
+        base, positions = self.poses.at(now), self.joint_positions.at(now)
+        if base is None or positions is None or self.joints is None:
             self.counters["clouds_without_pose"] += 1
             return
         self.last_camera = now
-        world_points, origin = await self.run_blocking(self._place_camera, cloud, base, self.joints)
+        if len(positions) != len(self.joints.names):
+            self.counters["clouds_without_pose"] += 1  # the joint set changed: no state of the cloud's time
+            return
+        self.counters["camera_clouds"] += 1
+        if self.counters["camera_clouds"] % 100 == 1:  # how far the latest joint state is ahead of the image
+            self.log.info("camera_placed", clouds=self.counters["camera_clouds"],
+                          latest_joints_ahead_s=round(self.joints.stamp.robot_time_s - now, 4))
+        world_points, origin = await self.run_blocking(self._place_camera, cloud, base, self.joints.names, positions)
         colors = np.asarray(cloud.colors)
         size = float(self.params["camera_voxel_m"])
         if size > 0:
@@ -101,10 +110,13 @@ class SensorsActor(Actor):
         self._camera.put(PointCloud(stamp=cloud.stamp, frame="world", sensor="head_camera", points=world_points,
                                     colors=colors, origin=origin))
 
-    def _place_camera(self, cloud: PointCloud, base: np.ndarray, joints: JointState) -> tuple[np.ndarray, np.ndarray]:
+    def _place_camera(self, cloud: PointCloud, base: np.ndarray, names: tuple[str, ...],
+                      positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The cloud in the world frame and the camera's origin [m], from the base pose and the
+        joint positions [rad] of the cloud's time."""
         import pinocchio as pin
 
-        q = configuration(self.robot, joints.names, joints.position, np.zeros(3), np.array([0, 0, 0, 1.0]))
+        q = configuration(self.robot, names, positions, np.zeros(3), np.array([0, 0, 0, 1.0]))
         data = self.robot.model.createData()
         pin.framesForwardKinematics(self.robot.model, data, q)
         camera_in_world = base @ data.oMf[self.robot.frame_id(CAMERA_FRAME)].homogeneous

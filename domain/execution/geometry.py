@@ -108,16 +108,18 @@ def hold_offset(tool: np.ndarray, item_center: np.ndarray) -> np.ndarray:
     return _check_point(item_center, "item_center") - np.asarray(tool, dtype=float)[:3, 3]
 
 
-def standing_on(item_center: np.ndarray, item: ItemGeometry, top_z_m: float, tolerance_m: float) -> np.ndarray:
+def standing_on(item_center: np.ndarray, item: ItemGeometry, top_z_m: float, tolerance_m: float) -> np.ndarray | None:
     """The centre [m] of an upright item standing on a support whose top is at `top_z_m` [m]: the
     tracked centre with its height set from the support (top + half height) when it is within
-    `tolerance_m` [m] of that; else the tracked centre unchanged (the item is not standing there).
-    The tracker's height of an item half hidden by a hand sank 2.5 cm at times, and the grasp then
-    went that much too low."""
+    `tolerance_m` [m] of that; None when it is not (the item is not standing there: lifted,
+    fallen, or a track that has slipped off it). The tracker's height of an item half hidden by a
+    hand sank 2.5 cm at times, and the grasp then went that much too low; a track that slid down
+    17 cm off the standing bottle was followed 4 cm low on its way and the fingers closed on the bottle's edge."""
     centre = _check_point(item_center, "item_center").copy()
     if not (math.isfinite(top_z_m) and math.isfinite(tolerance_m) and tolerance_m >= 0):
         raise ExecutionError(f"top_z_m must be finite and tolerance_m >= 0, got {top_z_m}, {tolerance_m}")
     standing_z = top_z_m + item.half_height_m
-    if abs(float(centre[2]) - standing_z) <= tolerance_m:
-        centre[2] = standing_z
+    if abs(float(centre[2]) - standing_z) > tolerance_m:
+        return None
+    centre[2] = standing_z
     return centre

@@ -49,34 +49,36 @@ def crop_above(points: np.ndarray, colors: np.ndarray, max_z: float) -> tuple[np
 
 
 @dataclass
-class PoseHistory:
-    """Recent estimated base poses by robot time, to place each scan with the pose of its time."""
+class TimedHistory:
+    """Recent values by robot time (estimated base poses, joint positions), to place each scan
+    with the robot's state at its time: a camera placed with the latest joint state is off by the
+    head's and torso's motion since the image was taken."""
 
     horizon_s: float = 5.0
     _times: deque[float] = field(default_factory=deque)
-    _poses: deque[np.ndarray] = field(default_factory=deque)
+    _values: deque[np.ndarray] = field(default_factory=deque)
 
-    def add(self, time_s: float, pose: np.ndarray) -> None:
+    def add(self, time_s: float, value: np.ndarray) -> None:
         if self._times and time_s < self._times[-1]:
             self._times.clear()
-            self._poses.clear()  # the clock went back (a restarted robot): start over
+            self._values.clear()  # the clock went back (a restarted robot): start over
         self._times.append(time_s)
-        self._poses.append(pose)
+        self._values.append(value)
         while self._times and self._times[-1] - self._times[0] > self.horizon_s:
             self._times.popleft()
-            self._poses.popleft()
+            self._values.popleft()
 
     def at(self, time_s: float) -> np.ndarray | None:
-        """The pose closest in time to `time_s` (None when there is none)."""
+        """The value closest in time to `time_s` (None when there is none)."""
         if not self._times:
             return None
         times = list(self._times)
         i = bisect_left(times, time_s)
         if i == 0:
-            return self._poses[0]
+            return self._values[0]
         if i >= len(times):
-            return self._poses[-1]
-        return self._poses[i] if times[i] - time_s < time_s - times[i - 1] else self._poses[i - 1]
+            return self._values[-1]
+        return self._values[i] if times[i] - time_s < time_s - times[i - 1] else self._values[i - 1]
 
 
 @dataclass

@@ -26,7 +26,7 @@ from domain.messages import (
 )
 from domain.robot import talos
 from tests.integration.conftest import ActorProcesses, wait_alive
-from tests.integration.test_tea_task import AT_TABLE, tea_system
+from tests.integration.test_tea_task import AT_TABLE, person_lifts, tea_system
 
 ARM = talos.ARM_JOINTS["right"]
 
@@ -43,6 +43,19 @@ async def arm_positions(sub: Subscription) -> tuple[float, np.ndarray]:
     joints = (await sub.get()).decode(JointState)
     index = {n: i for i, n in enumerate(joints.names)}
     return joints.stamp.robot_time_s, np.array([joints.position[index[j]] for j in ARM])
+
+
+async def arm_sets_off(joints: Subscription, timeout: float = 20.0) -> float:
+    """Wait until the right arm moves (it sets off for the pre-grasp pose once its motion is
+    planned); returns its fastest joint's speed [rad/s]."""
+    speed = 0.0
+    async with asyncio.timeout(timeout):
+        while speed <= 0.05:
+            t0, before = await arm_positions(joints)
+            await asyncio.sleep(0.2)
+            t1, moving = await arm_positions(joints)
+            speed = float(np.max(np.abs(moving - before)) / max(t1 - t0, 1e-3))
+    return speed
 
 
 async def start(router: Bus, actors: ActorProcesses, walk: bool = False) -> None:
@@ -65,13 +78,7 @@ async def test_stop_halts_the_reaching_arm_at_once_and_reports_stopped(router: B
     router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=1, name="reach_grasp", args=("rarm", "cup", "table")))
     running = await next_status(statuses, 1, ("running",))
     assert running.name == "reach_grasp"
-    speed = 0.0
-    async with asyncio.timeout(20):  # the arm sets off for the pre-grasp pose once its motion is planned
-        while speed <= 0.05:
-            t0, before = await arm_positions(joints)
-            await asyncio.sleep(0.2)
-            t1, moving = await arm_positions(joints)
-            speed = float(np.max(np.abs(moving - before)) / max(t1 - t0, 1e-3))
+    speed = await arm_sets_off(joints)
     sent = time.monotonic()
     router.put("exec/stop", StopCommand(stamp=wall_stamp(), reason="test: on-condition violated"))
     stopped = await next_status(statuses, 1, ("stopped", "succeeded", "failed"), timeout=10)
@@ -90,6 +97,33 @@ async def test_stop_halts_the_reaching_arm_at_once_and_reports_stopped(router: B
     # nothing else runs: no late success for the stopped action
     with pytest.raises(TimeoutError):
         await next_status(statuses, 1, ("succeeded", "failed"), timeout=1.5)
+
+
+async def test_an_item_lifted_off_its_support_is_not_followed(router: Bus, actors: ActorProcesses) -> None:
+    """A person lifts the cup 6 cm while the arm reaches for it (no controller runs to stop the
+    arm): the executor does not follow a tracked pose that is not standing on the table (the
+    on-condition (on cup table) is the grounding's to judge, and a track slid off an item must not
+    lead the hand); the arm goes on to where the cup stood."""
+    statuses = router.subscribe("exec/status", capacity=256)
+    joints = router.subscribe("sensor/joint_state", latest_only=True)
+    cup = router.subscribe("percept/object/cup", latest_only=True)
+    await start(router, actors)
+    async with asyncio.timeout(60):
+        while (await cup.get()).decode(ObjectPose).state == "lost":
+            pass
+    router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=1, name="reach_grasp", args=("rarm", "cup", "table")))
+    await next_status(statuses, 1, ("running",))
+    await arm_sets_off(joints)
+    await person_lifts(router, "cup", 0.06)
+    lifted = (await cup.get()).decode(ObjectPose)
+    done = await next_status(statuses, 1, ("succeeded", "failed"), timeout=60)
+    events = [json.loads(line) for line in (actors.log_dir / "executor.log").read_text().splitlines() if line.startswith("{")]
+    ignored = [e for e in events if e.get("event") == "track_not_standing"]
+    followed = [e for e in events if e.get("event") == "replan_reach"]
+    print(json.dumps({"lifted_track_z": round(float(lifted.pose.position[2]), 3), "outcome": done.state,
+                      "detail": done.detail, "ignored": len(ignored), "followed": len(followed)}))
+    assert ignored, "the executor never saw the cup's track off the table"
+    assert followed == [], f"the executor followed the lifted cup: {followed}"
 
 
 async def test_actions_it_cannot_carry_out_fail_clearly_and_nothing_moves(router: Bus, actors: ActorProcesses) -> None:

@@ -82,3 +82,54 @@ async def test_robot_interface_disturbances_and_world_clouds(sim: Bus) -> None:
               & (np.abs(pts[:, 1]) < 0.5)]
     assert len(top) > 100
     assert abs(float(np.median(top[:, 2])) - TABLE_TOP_Z) < 0.02
+
+
+async def test_the_camera_cloud_is_placed_with_the_joint_state_of_its_time(router: Bus, actors: ActorProcesses) -> None:
+    """The sensors actor alone: joint states with the head turned 0 and 0.5 rad, the later one
+    received before the image taken at the earlier time; the world-frame cloud is placed with the
+    head as it was when the image was taken, not as it is now."""
+    import pinocchio as pin
+
+    from domain.messages import JointState, Pose
+    from domain.perception.clouds import pose_matrix, transform
+    from domain.robot.kinematics import configuration
+    from domain.robot.model import load_talos
+
+    clouds = router.subscribe("percept/cloud/head_camera", latest_only=True)
+    actors.start("actors.sensors", "sensors")
+    await wait_alive(router, "sensors", timeout=60)
+    names, base = ("head_1_joint", "head_2_joint"), Pose(np.array([0.3, -0.1, 1.0]), np.array([0.0, 0.0, 0.0, 1.0]))
+    then, now = 10.0, 10.3
+    for t in np.arange(then - 0.2, now + 0.05, 0.05):
+        router.put("state/odometry", PoseStamped(stamp=wall_stamp(float(t)), frame="world", child="base_link", pose=base))
+    turned = {then: np.array([0.0, 0.2]), now: np.array([0.5, 0.2])}
+    for t in (then, now):
+        router.put("sensor/joint_state", JointState(stamp=wall_stamp(t), names=names, position=turned[t],
+                                                    velocity=np.zeros(2), effort=np.zeros(2)))
+        await asyncio.sleep(0.2)  # each state handled before the next (the subscription keeps the latest)
+    points = np.array([[0.0, 0.0, 1.0], [0.1, -0.05, 1.5], [-0.2, 0.1, 2.0]], dtype=np.float32)
+    raw = PointCloud(stamp=wall_stamp(then), frame="rgbd_link", sensor="head_camera", points=points,
+                     colors=np.full((3, 3), 200, dtype=np.uint8))
+    async with asyncio.timeout(20):
+        while True:
+            router.put("sensor/raw/head_camera", raw)
+            try:
+                async with asyncio.timeout(1.0):
+                    placed = (await clouds.get()).decode(PointCloud)
+                break
+            except TimeoutError:
+                continue
+    robot = load_talos()
+
+    def expected(head: np.ndarray) -> np.ndarray:
+        data = robot.model.createData()
+        pin.framesForwardKinematics(robot.model, data, configuration(robot, names, head, np.zeros(3),
+                                                                     np.array([0, 0, 0, 1.0])))
+        camera = pose_matrix(base.position, base.orientation) @ data.oMf[robot.frame_id("rgbd_link")].homogeneous
+        return transform(points, camera)
+
+    assert placed.stamp.robot_time_s == then
+    then_error = float(np.max(np.abs(placed.points - expected(turned[then]))))
+    now_error = float(np.max(np.abs(placed.points - expected(turned[now]))))
+    assert then_error < 1e-4, f"placed {then_error * 1e3:.1f} mm off the camera of the image's time"
+    assert now_error > 0.1, "the two head turns place the cloud alike: the test shows nothing"

@@ -248,15 +248,18 @@ def test_a_heading_needs_a_real_orientation() -> None:
 
 
 @given(dz=st.floats(-0.1, 0.1))
-def test_an_item_standing_on_a_support_has_its_height_from_the_support(dz: float) -> None:
+def test_an_item_standing_on_a_support_has_its_height_from_the_support_else_it_is_not_standing(dz: float) -> None:
     bottle = ITEMS["plastic_bottle"]
     tracked = np.array([0.5, 0.22, 0.72 + bottle.half_height_m + dz])
-    out = standing_on(tracked, bottle, 0.72, 0.04)
-    assert np.allclose(out[:2], tracked[:2])
-    standing = 0.72 + bottle.half_height_m
-    assert math.isclose(out[2], standing if abs(tracked[2] - standing) <= 0.04 else tracked[2], abs_tol=1e-12)
     with pytest.raises(ExecutionError, match="tolerance_m"):
         standing_on(tracked, bottle, 0.72, -1.0)
+    out = standing_on(tracked, bottle, 0.72, 0.04)
+    standing = 0.72 + bottle.half_height_m
+    if abs(tracked[2] - standing) > 0.04:  # lifted, fallen, or a track slipped off it: not standing there
+        assert out is None
+        return
+    assert out is not None and np.allclose(out[:2], tracked[:2])
+    assert math.isclose(out[2], standing, abs_tol=1e-12)
 
 
 def test_a_plans_speed_counts_the_first_segment_from_where_the_joints_are() -> None:

@@ -9,8 +9,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from domain.perception.clouds import (
-    PoseHistory,
     SweepAccumulator,
+    TimedHistory,
     crop_above,
     ground_frame,
     pose_matrix,
@@ -55,7 +55,7 @@ def test_transform_and_crop() -> None:
 
 @given(times=st.lists(st.floats(0, 100), min_size=1, max_size=30), query=st.floats(-5, 110))
 def test_pose_history_returns_the_pose_nearest_in_time(times: list[float], query: float) -> None:
-    history = PoseHistory(horizon_s=1000.0)
+    history = TimedHistory(horizon_s=1000.0)
     for t in sorted(times):
         history.add(t, np.full((4, 4), t))
     chosen = history.at(query)[0, 0]
