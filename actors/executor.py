@@ -61,6 +61,7 @@ from domain.execution import (
     target_moved,
     translated,
 )
+from domain.execution.gaze import gaze_at
 from domain.execution.heading import heading_axes, in_heading
 from domain.execution.plan_speed import plan_speed
 from domain.execution.pouring import bottle_placement, cup_spot, tilted_top, upright_hold_tool
@@ -113,6 +114,8 @@ class ExecutorActor(Actor):
 
     DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {
         "look": [0.78, 0.0],
+        "gaze": True,
+        "look_settle_s": 0.4,
         "track": {"plastic_bottle": [0.5, 0.22, 0.82], "cup": [0.5, -0.22, 0.77]},
         "replan_threshold_m": 0.03,
         "retarget_above_m": 0.008,
@@ -127,9 +130,9 @@ class ExecutorActor(Actor):
         "corrections": 2,
         "correct_below_m": 0.015,
         "grasp_standoff_m": {"plastic_bottle": 0.012, "cup": 0.012},
-        "grasp_corrections": 2,
+        "grasp_corrections": 1,
         "empty_closure": 0.8,
-        "grasp_correct_below_m": 0.006,
+        "grasp_correct_below_m": 0.015,
         "compensation": 0.0,
         "pour_spots": [[0.46, -0.05, 0.85], [0.5, -0.05, 0.85], [0.46, -0.1, 0.85], [0.5, 0.0, 0.85],
                        [0.46, -0.05, 0.9]],
@@ -551,12 +554,18 @@ class ExecutorActor(Actor):
             raise ActionFailed(f"IK {kind} for the {side} arm is infeasible: {plan.reason}")
         return plan
 
-    async def _send(self, plan: ArmMotionPlan, command_id: str) -> float:
-        """Command the plan's upper-body joints (the walking controller balances the legs itself)."""
-        keep = [i for i, n in enumerate(plan.names) if n not in LEG_JOINTS]
+    async def _send(self, plan: ArmMotionPlan, command_id: str, look_at: np.ndarray | None = None) -> float:
+        """Command the plan's upper-body joints (the walking controller balances the legs itself);
+        with `look_at` [m] (and `gaze` on) the head keeps that point in the camera's view at every
+        waypoint (`domain.execution.gaze`)."""
+        keep = [i for i, n in enumerate(plan.names) if n not in LEG_JOINTS and n not in talos.HEAD_JOINTS]
+        names, positions = tuple(plan.names[i] for i in keep), np.asarray(plan.positions)[:, keep]
+        if look_at is not None and self.params["gaze"]:
+            heads = await self.run_blocking(self._gazes, plan, np.asarray(look_at, dtype=float))
+            names, positions = (*names, *talos.HEAD_JOINTS), np.hstack([positions, heads])
         ack = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
-            stamp=wall_stamp(), command_id=command_id, names=tuple(plan.names[i] for i in keep), times_s=plan.times_s,
-            positions=np.asarray(plan.positions)[:, keep]), timeout=5.0, expected=CommandAck)
+            stamp=wall_stamp(), command_id=command_id, names=names, times_s=plan.times_s,
+            positions=positions), timeout=5.0, expected=CommandAck)
         if not ack.accepted or ack.ends_at_s is None:
             raise ActionFailed(f"robot refused trajectory {command_id}: {ack.detail}")
         return float(ack.ends_at_s)
@@ -566,9 +575,34 @@ class ExecutorActor(Actor):
             while self._sim_time() < sim_time_s:
                 await asyncio.sleep(0.02)
 
-    async def _move(self, plan: ArmMotionPlan, command_id: str, clock: PmeClock) -> None:
+    def _gazes(self, plan: ArmMotionPlan, target: np.ndarray) -> np.ndarray:
+        """The head joints [rad] (K x 2) that centre `target` [m] at each of the plan's waypoints,
+        the rest of the body as now with the plan's joints set."""
+        q = self._q()
+        out = np.empty((len(plan.times_s), len(talos.HEAD_JOINTS)))
+        for k, row in enumerate(np.asarray(plan.positions)):
+            for name, value in zip(plan.names, row, strict=True):
+                q[self.robot.q_index(name)] = value
+            out[k] = gaze_at(self.robot, q, target)
+        return out
+
+    async def _look_at(self, point: np.ndarray, clock: PmeClock) -> None:
+        """Turn the head to centre `point` [m] in the camera's view from where the body is, and wait
+        until it has (and `look_settle_s` more, for fresh images); nothing when `gaze` is off."""
+        if not self.params["gaze"]:
+            return
+        head = await self.run_blocking(gaze_at, self.robot, self._q(), np.asarray(point, dtype=float))
+        with clock.phase("perception"):
+            ack = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
+                stamp=wall_stamp(), command_id="look-at", names=talos.HEAD_JOINTS, times_s=np.array([0.5]),
+                positions=head[None, :]), timeout=5.0, expected=CommandAck)
+            if ack.accepted and ack.ends_at_s is not None:
+                while self._sim_time() < float(ack.ends_at_s) + float(self.params["look_settle_s"]):
+                    await asyncio.sleep(0.05)
+
+    async def _move(self, plan: ArmMotionPlan, command_id: str, clock: PmeClock, look_at: np.ndarray | None = None) -> None:
         with clock.phase("execution"):
-            ends = await self._send(plan, command_id)
+            ends = await self._send(plan, command_id, look_at)
         await self._wait_until(ends + float(self.params["settle_s"]), clock)
 
     async def _grip(self, side: str, close: bool, clock: PmeClock) -> None:
@@ -605,7 +639,7 @@ class ExecutorActor(Actor):
             await self._go_home(side, clock)  # from where the arm is every way passes the body
             plan = await self._plan(side, kinds, target, clock, **extra)
         with clock.phase("execution"):
-            ends = await self._send(plan, f"{stage}-{a.item}")
+            ends = await self._send(plan, f"{stage}-{a.item}", look_at=centre)
         not_standing = 0
         while self._sim_time() < ends:
             with clock.phase("execution"):
@@ -632,7 +666,7 @@ class ExecutorActor(Actor):
                     continue
                 target, centre = moved, now
                 with clock.phase("execution"):
-                    ends = await self._send(plan, f"{stage}-{a.item}-{replans}")
+                    ends = await self._send(plan, f"{stage}-{a.item}-{replans}", look_at=now)
                 self.counters["local_replans"] += 1
         await self._wait_until(ends + float(self.params["settle_s"]), clock)
         return target, centre, replans
@@ -642,6 +676,16 @@ class ExecutorActor(Actor):
         when the tracked height is more than `standing_within_m` off standing there."""
         return standing_on(np.asarray(position, dtype=float), ITEMS[a.item], self.world.supports[a.support].top_z,
                            float(self.params["standing_within_m"]))
+
+    def _where_to_look(self, a: ReachGrasp) -> np.ndarray:
+        """Where the item to grasp is thought to stand [m]: its latest tracked pose if that stands on
+        the support, else where it was expected (`track`), else where it was last tracked."""
+        latest = self._latest(a.item)
+        standing = self._standing(a, latest.pose.position) if latest is not None else None
+        if standing is not None:
+            return standing
+        expected = dict(self.params["track"]).get(a.item)
+        return np.asarray(expected, dtype=float) if expected is not None else self._last_known(a.item)
 
     def _not_standing(self, a: ReachGrasp, position: np.ndarray, stage: str, first: bool = True) -> None:
         """Count a tracked pose of the item to grasp that is not standing on its support (log the
@@ -705,6 +749,7 @@ class ExecutorActor(Actor):
         feedback = FeedbackParams(float(self.params["replan_threshold_m"]), int(self.params["max_replans"]),
                                   float(self.params["feedback_period_s"]))
         back = float(self.params["pregrasp_m"])
+        await self._look_at(self._where_to_look(a), clock)  # the item in view before its pose is taken
         centre = await self._item(a.item, clock, lambda c: self._standing(a, c), f"standing on {a.support}")
         grasp = side_grasp(centre, item, side, self._viewer_xy())
         # stand off along the approach: a hand 1.5 cm too deep, low or aside pushed the bottle over
@@ -742,7 +787,7 @@ class ExecutorActor(Actor):
             except ActionFailed as exc:
                 self.log.info("correction_skipped", reason=str(exc))
                 break
-            await self._move(plan, f"correct-{a.item}-{k}", clock)
+            await self._move(plan, f"correct-{a.item}-{k}", clock, look_at=centre)
         shift = aim[:3, 3] - pre[:3, 3] - (self._tool(side)[:3, 3] - pre[:3, 3])  # the offset that lands the hand
         shift = shift * float(self.params["compensation"])
         self.log.info("pregrasp_error", item=a.item, error_m=np.round(self._tool(side)[:3, 3] - pre[:3, 3], 3).tolist())
@@ -762,7 +807,7 @@ class ExecutorActor(Actor):
             except ActionFailed as exc:
                 self.log.info("correction_skipped", reason=str(exc))
                 break
-            await self._move(plan, f"correct-grasp-{a.item}-{k}", clock)
+            await self._move(plan, f"correct-grasp-{a.item}-{k}", clock, look_at=centre)
         miss = float(np.linalg.norm(self._tool(side)[:3, 3] - (centre + offset)))
         await self._grip(side, True, clock)
         closure = self._closure(side)
