@@ -116,6 +116,7 @@ class ExecutorActor(Actor):
         "look": [0.78, 0.0],
         "gaze": True,
         "look_settle_s": 0.4,
+        "redetect_after_s": 1.5,
         "track": {"plastic_bottle": [0.5, 0.22, 0.82], "cup": [0.5, -0.22, 0.77]},
         "replan_threshold_m": 0.03,
         "retarget_above_m": 0.008,
@@ -406,12 +407,14 @@ class ExecutorActor(Actor):
         return np.asarray(seen[1].pose.position, dtype=float)
 
     async def _item(self, name: str, clock: PmeClock,
-                    accept: Callable[[np.ndarray], np.ndarray | None] | None = None, what: str = "") -> np.ndarray:
-        """The latest tracked centre of `name` [m]; waits (perception time) for a fresh one, one
-        that `accept` takes when given (it maps a tracked centre to the centre to use, or None;
-        `what` says what it asks for in the error)."""
+                    accept: Callable[[np.ndarray], np.ndarray | None] | None = None, what: str = "",
+                    within_s: float | None = None) -> np.ndarray:
+        """The latest tracked centre of `name` [m]; waits (perception time, up to `within_s`, by
+        default `perception_timeout_s`) for a fresh one, one that `accept` takes when given (it maps
+        a tracked centre to the centre to use, or None; `what` says what it asks for in the error)."""
+        wait_s = float(self.params["perception_timeout_s"]) if within_s is None else within_s
         with clock.phase("perception"):
-            deadline = time.monotonic() + float(self.params["perception_timeout_s"])
+            deadline = time.monotonic() + wait_s
             last: np.ndarray | None = None
             while True:
                 if (pose := self._latest(name)) is not None:
@@ -422,7 +425,7 @@ class ExecutorActor(Actor):
                 if time.monotonic() > deadline:
                     seen = "" if last is None else f" (last tracked at {np.round(last, 3).tolist()})"
                     raise ActionFailed(f"no fresh tracked pose of {name!r}{' ' + what if what else ''} within "
-                                       f"{self.params['perception_timeout_s']} s{seen}")
+                                       f"{wait_s} s{seen}")
                 await asyncio.sleep(0.02)
 
     def _held(self, item: str, side: str) -> np.ndarray:
@@ -677,6 +680,27 @@ class ExecutorActor(Actor):
         return standing_on(np.asarray(position, dtype=float), ITEMS[a.item], self.world.supports[a.support].top_z,
                            float(self.params["standing_within_m"]))
 
+    async def _standing_item(self, a: ReachGrasp, clock: PmeClock) -> np.ndarray:
+        """The tracked centre [m] of the item to grasp standing on its support, looked at first;
+        when no track of it stands there within `redetect_after_s`, the tracker starts over on it
+        from a first view near where it should be: a track that had slid into the table while the
+        head looked elsewhere stayed there, and the reach was refused three times."""
+        accept, what = (lambda c: self._standing(a, c)), f"standing on {a.support}"
+        look = self._where_to_look(a)
+        await self._look_at(look, clock)  # the item in view before its pose is taken
+        try:
+            return await self._item(a.item, clock, accept, what, within_s=float(self.params["redetect_after_s"]))
+        except ActionFailed as exc:
+            self.log.info("redetect", item=a.item, near=np.round(look, 3).tolist(), reason=str(exc))
+            self.counters["redetections"] += 1
+            try:
+                await self.request(TRACK, TrackRequest(stamp=wall_stamp(), name=a.item, options={
+                    "near": [float(v) for v in look]}), timeout=5.0, expected=CommandAck)
+            except BusError as bus_error:
+                raise ActionFailed(f"{exc}; the tracker did not start over on it: {bus_error}") from bus_error
+            self.poses.pop(a.item, None)  # wait for a pose of the new track
+        return await self._item(a.item, clock, accept, what)
+
     def _where_to_look(self, a: ReachGrasp) -> np.ndarray:
         """Where the item to grasp is thought to stand [m]: its latest tracked pose if that stands on
         the support, else where it was expected (`track`), else where it was last tracked."""
@@ -749,8 +773,7 @@ class ExecutorActor(Actor):
         feedback = FeedbackParams(float(self.params["replan_threshold_m"]), int(self.params["max_replans"]),
                                   float(self.params["feedback_period_s"]))
         back = float(self.params["pregrasp_m"])
-        await self._look_at(self._where_to_look(a), clock)  # the item in view before its pose is taken
-        centre = await self._item(a.item, clock, lambda c: self._standing(a, c), f"standing on {a.support}")
+        centre = await self._standing_item(a, clock)
         grasp = side_grasp(centre, item, side, self._viewer_xy())
         # stand off along the approach: a hand 1.5 cm too deep, low or aside pushed the bottle over
         # (sim trials), one 1.5 cm short of the centre held it; tool +z points back along the approach

@@ -90,6 +90,9 @@ class TrackerActor(Actor):
                 track.tracker = self._make(request.name, None, np.asarray(initial, dtype=float))
             except DomainError as exc:
                 return ErrorReply(stamp=wall_stamp(), code="bad_request", message=str(exc), service=TRACK_SERVICE)
+        replaced = self.tracks.get(request.name)
+        if replaced is not None and replaced.tracker is not None:
+            replaced.tracker.close()  # a start for a tracked name starts it over
         self.tracks[request.name] = track
         return CommandAck(stamp=wall_stamp(), command_id=request.name, accepted=True,
                           detail="tracking" if track.tracker else "waiting for a first view")

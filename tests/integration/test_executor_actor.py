@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import asyncio
 import json
-import os
 import time
 
 import numpy as np
@@ -18,10 +17,12 @@ from bus.session import Bus, Subscription, wall_stamp
 from domain.messages import (
     ActionCommand,
     ActionStatus,
+    CommandAck,
     JointState,
     ObjectPose,
     SimTruth,
     StopCommand,
+    TrackRequest,
     WalkPhase,
 )
 from domain.robot import talos
@@ -126,6 +127,31 @@ async def test_an_item_lifted_off_its_support_is_not_followed(router: Bus, actor
     assert followed == [], f"the executor followed the lifted cup: {followed}"
 
 
+async def test_a_track_sunk_into_the_table_is_started_over_and_the_cup_is_grasped(router: Bus, actors: ActorProcesses) -> None:
+    """The cup's track is started over inside the table, 27 cm from the cup (as a track slid there
+    while the head looked elsewhere): the reach finds no tracked pose of the cup standing on the
+    table, has the tracker start over on it from a first view, and grasps it."""
+    statuses = router.subscribe("exec/status", capacity=256)
+    cup = router.subscribe("percept/object/cup", latest_only=True)
+    await start(router, actors)
+    async with asyncio.timeout(60):
+        while (await cup.get()).decode(ObjectPose).state == "lost":
+            pass
+    await router.request("rpc/tracker/track", TrackRequest(stamp=wall_stamp(), name="cup", options={
+        "initial": [0.52, 0.05, 0.68, 0.0, 0.0, 0.0]}), timeout=5.0, expected=CommandAck)
+    await asyncio.sleep(1.0)
+    sunk = (await cup.get()).decode(ObjectPose)
+    router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=1, name="reach_grasp", args=("rarm", "cup", "table")))
+    done = await next_status(statuses, 1, ("succeeded", "failed"), timeout=60)
+    events = [json.loads(line) for line in (actors.log_dir / "executor.log").read_text().splitlines() if line.startswith("{")]
+    redetected = [e for e in events if e.get("event") == "redetect"]
+    print(json.dumps({"sunk_track": np.round(sunk.pose.position, 3).tolist(), "outcome": done.state, "detail": done.detail,
+                      "redetected": len(redetected)}))
+    assert sunk.pose.position[2] < 0.72, f"the sunk track came back up by itself: {sunk.pose.position}"
+    assert redetected, "the executor reached from a track sunk into the table"
+    assert done.state == "succeeded", done.detail
+
+
 async def test_actions_it_cannot_carry_out_fail_clearly_and_nothing_moves(router: Bus, actors: ActorProcesses) -> None:
     statuses = router.subscribe("exec/status", capacity=256)
     joints = router.subscribe("sensor/joint_state", latest_only=True)
@@ -176,9 +202,6 @@ async def test_a_stop_ends_the_walk_to_the_table_at_the_next_breakpoint(router: 
                       "phases_after_stop": seen}))
 
 
-@pytest.mark.skipif(not os.environ.get("HYOKA_TEA_E2E"), reason=(
-    "the robot fell now and then on a walk resumed from a stopped (staggered) stance before session 6 "
-    "(docs/executor.md, 'State'); `make e2e` runs this (HYOKA_TEA_E2E=1)"))
 async def test_after_a_stopped_walk_the_next_reach_walks_on_to_the_stand_pose(router: Bus, actors: ActorProcesses) -> None:
     statuses, truths, _, halted, seen = await stop_the_walk(router, actors)
     router.put("exec/command", ActionCommand(stamp=wall_stamp(), seq=2, name="reach_grasp", args=("rarm", "cup", "table")))
