@@ -128,6 +128,7 @@ class ExecutorActor(Actor):
         "withdraw_m": 0.10,
         "pregrasp_m": 0.10,
         "pregrasp_accept_m": 0.01,
+        "pregrasp_abort_m": 0.06,
         "corrections": 2,
         "correct_below_m": 0.015,
         "grasp_standoff_m": {"plastic_bottle": 0.012, "cup": 0.012},
@@ -559,18 +560,25 @@ class ExecutorActor(Actor):
 
     async def _send(self, plan: ArmMotionPlan, command_id: str, look_at: np.ndarray | None = None) -> float:
         """Command the plan's upper-body joints (the walking controller balances the legs itself);
-        with `look_at` [m] (and `gaze` on) the head keeps that point in the camera's view at every
-        waypoint (`domain.execution.gaze`)."""
+        with `look_at` [m] (and `gaze` on) the head, in a trajectory of its own with the same
+        times, keeps that point in the camera's view at every waypoint (`domain.execution.gaze`; a
+        trajectory replaces every running one that shares a joint with it, so a head-only command,
+        e.g. a restarted executor's first look, must not stop the arm)."""
         keep = [i for i, n in enumerate(plan.names) if n not in LEG_JOINTS and n not in talos.HEAD_JOINTS]
-        names, positions = tuple(plan.names[i] for i in keep), np.asarray(plan.positions)[:, keep]
+        heads = None
         if look_at is not None and self.params["gaze"]:
             heads = await self.run_blocking(self._gazes, plan, np.asarray(look_at, dtype=float))
-            names, positions = (*names, *talos.HEAD_JOINTS), np.hstack([positions, heads])
         ack = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
-            stamp=wall_stamp(), command_id=command_id, names=names, times_s=plan.times_s,
-            positions=positions), timeout=5.0, expected=CommandAck)
+            stamp=wall_stamp(), command_id=command_id, names=tuple(plan.names[i] for i in keep), times_s=plan.times_s,
+            positions=np.asarray(plan.positions)[:, keep]), timeout=5.0, expected=CommandAck)
         if not ack.accepted or ack.ends_at_s is None:
             raise ActionFailed(f"robot refused trajectory {command_id}: {ack.detail}")
+        if heads is not None:
+            gaze = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
+                stamp=wall_stamp(), command_id=f"gaze-{command_id}", names=talos.HEAD_JOINTS, times_s=plan.times_s,
+                positions=heads), timeout=5.0, expected=CommandAck)
+            if not gaze.accepted:  # the arm moves anyway; the item may leave the view
+                self.log.warning("gaze_refused", command_id=command_id, detail=gaze.detail)
         return float(ack.ends_at_s)
 
     async def _wait_until(self, sim_time_s: float, clock: PmeClock) -> None:
@@ -813,7 +821,13 @@ class ExecutorActor(Actor):
             await self._move(plan, f"correct-{a.item}-{k}", clock, look_at=centre)
         shift = aim[:3, 3] - pre[:3, 3] - (self._tool(side)[:3, 3] - pre[:3, 3])  # the offset that lands the hand
         shift = shift * float(self.params["compensation"])
-        self.log.info("pregrasp_error", item=a.item, error_m=np.round(self._tool(side)[:3, 3] - pre[:3, 3], 3).tolist())
+        off = self._tool(side)[:3, 3] - pre[:3, 3]
+        self.log.info("pregrasp_error", item=a.item, error_m=np.round(off, 3).tolist())
+        if float(np.linalg.norm(off)) > float(self.params["pregrasp_abort_m"]):
+            # straight in from far off, the hand sweeps through the item: once from the start
+            # posture (the reach's motion had been cut short), and the bottle was knocked over
+            raise ActionFailed(f"the {side} hand is {float(np.linalg.norm(off)) * 1e3:.0f} mm off the pre-grasp pose of "
+                               f"{a.item} (more than pregrasp_abort_m {self.params['pregrasp_abort_m']} m): not reaching in")
         # stage 2: straight in to the grasp; no more following: near the hand, an item that moves is
         # one the fingers push, and chasing it pushes it further
         _, centre, replans = await self._follow(
