@@ -334,17 +334,20 @@ class ExecutorActor(Actor):
     async def _run(self, action: SymbolicAction, clock: PmeClock, cmd: ActionCommand) -> str:
         await self._robot_state(clock)
         await self._recover_holds(clock)
-        if isinstance(action, ReachGrasp):
-            return await self._reach_grasp(action, clock)
-        if isinstance(action, Pick):
-            return await self._pick(action, clock)
-        if isinstance(action, ReachPut):
-            return await self._reach_put(action, clock)
-        if isinstance(action, Release):
-            return await self._release(action, clock)
         if isinstance(action, Pour):
             return await self._pour(action, clock)
-        raise ActionFailed(f"no motion for {cmd.name}")
+        if isinstance(action, ReachGrasp):
+            detail = await self._reach_grasp(action, clock)
+        elif isinstance(action, Pick):
+            detail = await self._pick(action, clock)
+        elif isinstance(action, ReachPut):
+            detail = await self._reach_put(action, clock)
+        elif isinstance(action, Release):
+            detail = await self._release(action, clock)
+        else:
+            raise ActionFailed(f"no motion for {cmd.name}")
+        await self._look_at_unheld()  # the items left standing back in view
+        return detail
 
     # -- geometric state ---------------------------------------------------------------------------
     async def _robot_state(self, clock: PmeClock) -> None:
@@ -708,6 +711,39 @@ class ExecutorActor(Actor):
                 raise ActionFailed(f"{exc}; the tracker did not start over on it: {bus_error}") from bus_error
             self.poses.pop(a.item, None)  # wait for a pose of the new track
         return await self._item(a.item, clock, accept, what)
+
+    async def _look_at_unheld(self) -> None:
+        """After an action, turn the head (not waiting for it) toward the items no hand holds, where
+        they stand (their latest tracked pose standing on a support, else where they were expected,
+        `track`): looking at the item reached for, the others can leave the view, and a track that
+        sees nothing drifts; the bottle's rose 7 cm while the cup was grasped, the grounding took it
+        off the table, and with no plan the robot waited, the head still turned to the cup."""
+        if not self.params["gaze"]:
+            return
+        points = [p for name in self.world.items if name not in self.holding
+                  if (p := self._standing_anywhere(name)) is not None]
+        if not points:
+            return
+        try:
+            head = await self.run_blocking(gaze_at, self.robot, self._q(), np.mean(points, axis=0))
+            await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
+                stamp=wall_stamp(), command_id="look-unheld", names=talos.HEAD_JOINTS, times_s=np.array([0.5]),
+                positions=head[None, :]), timeout=5.0, expected=CommandAck)
+        except (ActionFailed, BusError, DomainError) as exc:
+            self.log.info("look_skipped", reason=str(exc))
+
+    def _standing_anywhere(self, name: str) -> np.ndarray | None:
+        """Where an item not held stands [m]: its latest tracked centre if that stands on a support,
+        else where it was expected (`track`); None when neither is known."""
+        latest = self._latest(name)
+        if latest is not None and name in ITEMS:
+            for support in self.world.supports.values():
+                centre = standing_on(np.asarray(latest.pose.position, dtype=float), ITEMS[name], support.top_z,
+                                     float(self.params["standing_within_m"]))
+                if centre is not None:
+                    return centre
+        expected = dict(self.params["track"]).get(name)
+        return np.asarray(expected, dtype=float) if expected is not None else None
 
     def _where_to_look(self, a: ReachGrasp) -> np.ndarray:
         """Where the item to grasp is thought to stand [m]: its latest tracked pose if that stands on
