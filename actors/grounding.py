@@ -25,8 +25,9 @@ from domain.grounding.holding import gripper_holds_something
 from domain.grounding.rules import RuleParams
 from domain.grounding.world import tea_world
 from domain.messages import JointState, ObjectPose, PoseStamped, SymbolState, Wrench
+from domain.perception.view import in_view
 from domain.robot import talos
-from domain.robot.kinematics import configuration, hand_poses
+from domain.robot.kinematics import configuration, frame_poses, hand_poses
 from domain.robot.model import load_talos
 from domain.task.model import load_task
 
@@ -54,6 +55,9 @@ class GroundingActor(Actor):
         "confirm_poured": 4,
         "occluded_within_m": 0.0,
         "still_rad_s": 0.05,
+        "camera_frame": "rgbd_link",
+        "camera_fov_rad": [1.0123, 0.7854],
+        "view_margin_rad": -0.06,
     }
 
     async def setup(self) -> None:
@@ -103,11 +107,38 @@ class GroundingActor(Actor):
         if len(self.baseline[side]) < BASELINE_SAMPLES:
             self.baseline[side].append(norm)
 
-    def _hands(self) -> dict[str, HandObservation]:
+    def _q(self) -> np.ndarray | None:
         if self.joints is None or self.base is None:
+            return None
+        return configuration(self.robot, self.joints.names, self.joints.position,
+                             self.base.pose.position, self.base.pose.orientation)
+
+    def _items_seen(self, q: np.ndarray | None) -> dict[str, ItemObservation]:
+        """The tracked items, each not evidence (valid False) when it, or where it was last
+        trusted, is outside the head camera's image (`camera_fov_rad` less `view_margin_rad` on each
+        side; the default margin, -0.06 rad, lets a centre lie 3.4 deg beyond the edge: from the
+        stand location the items' centres are near the image's bottom edge, their tops in it):
+        out of view a track drifts."""
+        if q is None:
+            return dict(self.items)
+        (position, rotation), = frame_poses(self.robot, q, {"camera": str(self.params["camera_frame"])}).values()
+        camera = np.eye(4)
+        camera[:3, :3], camera[:3, 3] = rotation, position
+        hfov, vfov = (float(v) for v in self.params["camera_fov_rad"])
+        margin = float(self.params["view_margin_rad"])
+        last = self.grounder.last_seen
+        out = {}
+        for name, seen in self.items.items():
+            places = [np.asarray(seen.position, dtype=float)] + ([last[name]] if name in last else [])
+            visible = all(in_view(camera, p, hfov, vfov, margin) for p in places)
+            out[name] = seen if visible or not seen.valid else ItemObservation(seen.position, False)
+            if seen.valid and not visible:
+                self.counters["tracks_out_of_view"] += 1
+        return out
+
+    def _hands(self, q: np.ndarray | None) -> dict[str, HandObservation]:
+        if q is None or self.joints is None:
             return {}
-        q = configuration(self.robot, self.joints.names, self.joints.position,
-                          self.base.pose.position, self.base.pose.orientation)
         poses = hand_poses(self.robot, q)
         index = {name: i for i, name in enumerate(self.joints.names)}
         hands = {}
@@ -149,9 +180,10 @@ class GroundingActor(Actor):
 
     def _tick(self) -> None:
         now = self.joints.stamp.robot_time_s if self.joints else wall_stamp().robot_time_s
-        hands = self._hands()
+        q = self._q()
+        hands = self._hands(q)
         before = self.grounder.holds
-        changed = self.grounder.update(Observation(now, dict(self.items), hands))
+        changed = self.grounder.update(Observation(now, self._items_seen(q), hands))
         after = self.grounder.holds
         for arm in set(before) | set(after):
             if (arm in before) != (arm in after) or (arm in after and before[arm].baseline_n != after[arm].baseline_n

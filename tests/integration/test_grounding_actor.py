@@ -16,9 +16,13 @@ BOTTLE_ON_TABLE = np.array([0.50, 0.22, 0.82])
 CUP_ON_TABLE = np.array([0.50, -0.22, 0.765])
 
 
-def publish_robot(bus: Bus) -> None:
+def publish_robot(bus: Bus, head: tuple[float, float] = (0.78, 0.0)) -> None:
+    """The robot standing at the origin, its head (pitch, yaw [rad]) by default looking down at the table."""
     n = len(talos.ACTUATED_JOINTS)
-    bus.put("sensor/joint_state", JointState(wall_stamp(), talos.ACTUATED_JOINTS, np.zeros(n), np.zeros(n), np.zeros(n)))
+    position = np.zeros(n)
+    for joint, value in zip(talos.HEAD_JOINTS, head, strict=True):
+        position[talos.ACTUATED_JOINTS.index(joint)] = value
+    bus.put("sensor/joint_state", JointState(wall_stamp(), talos.ACTUATED_JOINTS, position, np.zeros(n), np.zeros(n)))
     bus.put("state/odometry", PoseStamped(wall_stamp(), "odom", "base_link", Pose(np.array([0.0, 0.0, 1.0]))))
     for side in ("left", "right"):
         bus.put(f"sensor/wrench/{side}_wrist", Wrench(wall_stamp(), f"{side}_wrist", "wrist", np.array([0.0, 0.0, -9.0]),
@@ -64,3 +68,30 @@ async def test_lifting_the_bottle_changes_on_and_nothing_else(router: Bus, actor
         publish_object(router, "plastic_bottle", BOTTLE_ON_TABLE)
         await asyncio.sleep(0.05)
     await state_until(states, lambda v: v["(on plastic_bottle table)"])
+
+
+async def test_a_track_out_of_the_cameras_view_is_not_evidence(router: Bus, actors: ActorProcesses) -> None:
+    """The head turned away (yaw 1.3 rad): the bottle's track rising 25 cm does not take it off the
+    table (out of view a track drifts); with the head back on the table the same track does."""
+    states = router.subscribe("symbol/state", latest_only=True)
+    actors.start("actors.grounding", "grounding", '{"rate_hz": 20.0}')
+    await wait_alive(router, "grounding", timeout=30)
+    for _ in range(25):
+        publish_robot(router)
+        publish_object(router, "plastic_bottle", BOTTLE_ON_TABLE)
+        publish_object(router, "cup", CUP_ON_TABLE)
+        await asyncio.sleep(0.03)
+    await state_until(states, lambda v: v["(on plastic_bottle table)"])
+    for _ in range(20):
+        publish_robot(router, head=(0.78, 1.3))
+        publish_object(router, "plastic_bottle", BOTTLE_ON_TABLE + [0, 0, 0.25])
+        await asyncio.sleep(0.05)
+    await asyncio.sleep(0.3)
+    latest = await state_until(states, lambda v: True)
+    assert dict(zip(latest.atoms, latest.values, strict=True))["(on plastic_bottle table)"], \
+        "a track out of the camera's view took the bottle off the table"
+    for _ in range(10):
+        publish_robot(router)
+        publish_object(router, "plastic_bottle", BOTTLE_ON_TABLE + [0, 0, 0.25])
+        await asyncio.sleep(0.05)
+    await state_until(states, lambda v: not v["(on plastic_bottle table)"])
