@@ -58,6 +58,7 @@ class GroundingActor(Actor):
         "camera_frame": "rgbd_link",
         "camera_fov_rad": [1.0123, 0.7854],
         "view_margin_rad": -0.06,
+        "view_settle_s": 3.0,
     }
 
     async def setup(self) -> None:
@@ -75,6 +76,7 @@ class GroundingActor(Actor):
                                        int(self.params["confirm_poured"]))
         self.robot = await self.run_blocking(load_talos)
         self.items: dict[str, ItemObservation] = {}
+        self.out_of_view_at: dict[str, float] = {}  # robot time [s] each item was last out of the camera's view
         self.joints: JointState | None = None
         self.base: PoseStamped | None = None
         self.wrist_norm: dict[str, float] = {}
@@ -117,8 +119,10 @@ class GroundingActor(Actor):
         """The tracked items, each not evidence (valid False) when it, or where it was last
         trusted, is outside the head camera's image (`camera_fov_rad` less `view_margin_rad` on each
         side; the default margin, -0.06 rad, lets a centre lie 3.4 deg beyond the edge: from the
-        stand location the items' centres are near the image's bottom edge, their tops in it):
-        out of view a track drifts."""
+        stand location the items' centres are near the image's bottom edge, their tops in it), and
+        for `view_settle_s` after it was last out of view: out of view a track drifts, and coming
+        back into view it moves back through places the item is not (a bottle's track, back in
+        view as the head turned to it, passed 5 cm above the table and the bottle was taken off)."""
         if q is None:
             return dict(self.items)
         (position, rotation), = frame_poses(self.robot, q, {"camera": str(self.params["camera_frame"])}).values()
@@ -127,12 +131,15 @@ class GroundingActor(Actor):
         hfov, vfov = (float(v) for v in self.params["camera_fov_rad"])
         margin = float(self.params["view_margin_rad"])
         last = self.grounder.last_seen
+        now = self.joints.stamp.robot_time_s if self.joints is not None else 0.0
         out = {}
         for name, seen in self.items.items():
             places = [np.asarray(seen.position, dtype=float)] + ([last[name]] if name in last else [])
-            visible = all(in_view(camera, p, hfov, vfov, margin) for p in places)
-            out[name] = seen if visible or not seen.valid else ItemObservation(seen.position, False)
-            if seen.valid and not visible:
+            if not all(in_view(camera, p, hfov, vfov, margin) for p in places):
+                self.out_of_view_at[name] = now
+            settling = now - self.out_of_view_at.get(name, -math.inf) < float(self.params["view_settle_s"])
+            out[name] = ItemObservation(seen.position, False) if seen.valid and settling else seen
+            if seen.valid and settling:
                 self.counters["tracks_out_of_view"] += 1
         return out
 

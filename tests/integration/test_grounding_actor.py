@@ -4,6 +4,7 @@ the symbolic state of every tea-task atom out, changing when the bottle is lifte
 from __future__ import annotations
 
 import asyncio
+import time
 
 import numpy as np
 
@@ -72,7 +73,8 @@ async def test_lifting_the_bottle_changes_on_and_nothing_else(router: Bus, actor
 
 async def test_a_track_out_of_the_cameras_view_is_not_evidence(router: Bus, actors: ActorProcesses) -> None:
     """The head turned away (yaw 1.3 rad): the bottle's track rising 25 cm does not take it off the
-    table (out of view a track drifts); with the head back on the table the same track does."""
+    table (out of view a track drifts); with the head back on the table the same track does, once
+    it has had `view_settle_s` to settle."""
     states = router.subscribe("symbol/state", latest_only=True)
     actors.start("actors.grounding", "grounding", '{"rate_hz": 20.0}')
     await wait_alive(router, "grounding", timeout=30)
@@ -90,8 +92,18 @@ async def test_a_track_out_of_the_cameras_view_is_not_evidence(router: Bus, acto
     latest = await state_until(states, lambda v: True)
     assert dict(zip(latest.atoms, latest.values, strict=True))["(on plastic_bottle table)"], \
         "a track out of the camera's view took the bottle off the table"
-    for _ in range(10):
-        publish_robot(router)
-        publish_object(router, "plastic_bottle", BOTTLE_ON_TABLE + [0, 0, 0.25])
-        await asyncio.sleep(0.05)
-    await state_until(states, lambda v: not v["(on plastic_bottle table)"])
+    back = time.monotonic()
+
+    async def stream() -> None:  # the robot's state streams on (the grounding's clock is its stamps)
+        while True:
+            publish_robot(router)
+            publish_object(router, "plastic_bottle", BOTTLE_ON_TABLE + [0, 0, 0.25])
+            await asyncio.sleep(0.05)
+
+    streaming = asyncio.ensure_future(stream())
+    try:
+        await state_until(states, lambda v: not v["(on plastic_bottle table)"])
+    finally:
+        streaming.cancel()
+    settled_after = time.monotonic() - back  # back in view, the track is given view_settle_s (3 s) to settle
+    assert settled_after > 2.5, f"a track just back in view was evidence after {settled_after:.1f} s"
