@@ -648,10 +648,16 @@ class ExecutorActor(Actor):
             plan = await self._plan(side, kinds, target, clock, **extra)
         except ActionFailed as exc:
             if stage != "pregrasp":
-                raise
-            self.log.info("approach_from_home", item=a.item, reason=str(exc))
-            await self._go_home(side, clock)  # from where the arm is every way passes the body
-            plan = await self._plan(side, kinds, target, clock, **extra)
+                # once more from where the balancing body is a moment later: the straight-in motion
+                # was refused once in an undisturbed grasp (no convergence, 53 mm off), and the same
+                # action dispatched again planned it: the slid test then saw a task-level replan
+                self.log.info("plan_retry", item=a.item, stage=stage, reason=str(exc))
+                await self._wait_until(self._sim_time() + float(self.params["settle_s"]), clock)
+                plan = await self._plan(side, kinds, target, clock, **extra)
+            else:
+                self.log.info("approach_from_home", item=a.item, reason=str(exc))
+                await self._go_home(side, clock)  # from where the arm is every way passes the body
+                plan = await self._plan(side, kinds, target, clock, **extra)
         with clock.phase("execution"):
             ends = await self._send(plan, f"{stage}-{a.item}", look_at=centre)
         not_standing = 0
