@@ -61,7 +61,7 @@ from domain.execution import (
     target_moved,
     translated,
 )
-from domain.execution.gaze import gaze_at
+from domain.execution.gaze import gaze_at, gazes_along
 from domain.execution.heading import heading_axes, in_heading
 from domain.execution.plan_speed import plan_speed
 from domain.execution.pouring import bottle_placement, cup_spot, tilted_top, upright_hold_tool
@@ -570,7 +570,8 @@ class ExecutorActor(Actor):
         keep = [i for i, n in enumerate(plan.names) if n not in LEG_JOINTS and n not in talos.HEAD_JOINTS]
         heads = None
         if look_at is not None and self.params["gaze"]:
-            heads = await self.run_blocking(self._gazes, plan, np.asarray(look_at, dtype=float))
+            heads = await self.run_blocking(gazes_along, self.robot, self._q(), plan.names, plan.positions,
+                                            np.asarray(look_at, dtype=float))
         ack = await self.request(K.ROBOT_TRAJECTORY, JointTrajectoryCommand(
             stamp=wall_stamp(), command_id=command_id, names=tuple(plan.names[i] for i in keep), times_s=plan.times_s,
             positions=np.asarray(plan.positions)[:, keep]), timeout=5.0, expected=CommandAck)
@@ -588,17 +589,6 @@ class ExecutorActor(Actor):
         with clock.phase("execution"):
             while self._sim_time() < sim_time_s:
                 await asyncio.sleep(0.02)
-
-    def _gazes(self, plan: ArmMotionPlan, target: np.ndarray) -> np.ndarray:
-        """The head joints [rad] (K x 2) that centre `target` [m] at each of the plan's waypoints,
-        the rest of the body as now with the plan's joints set."""
-        q = self._q()
-        out = np.empty((len(plan.times_s), len(talos.HEAD_JOINTS)))
-        for k, row in enumerate(np.asarray(plan.positions)):
-            for name, value in zip(plan.names, row, strict=True):
-                q[self.robot.q_index(name)] = value
-            out[k] = gaze_at(self.robot, q, target)
-        return out
 
     async def _look_at(self, point: np.ndarray, clock: PmeClock) -> None:
         """Turn the head to centre `point` [m] in the camera's view from where the body is, and wait
@@ -748,8 +738,7 @@ class ExecutorActor(Actor):
                                      float(self.params["standing_within_m"]))
                 if centre is not None:
                     return centre
-        expected = dict(self.params["track"]).get(name)
-        return np.asarray(expected, dtype=float) if expected is not None else None
+        return self._expected(name)
 
     def _where_to_look(self, a: ReachGrasp) -> np.ndarray:
         """Where the item to grasp is thought to stand [m]: its latest tracked pose if that stands on
@@ -758,8 +747,13 @@ class ExecutorActor(Actor):
         standing = self._standing(a, latest.pose.position) if latest is not None else None
         if standing is not None:
             return standing
-        expected = dict(self.params["track"]).get(a.item)
-        return np.asarray(expected, dtype=float) if expected is not None else self._last_known(a.item)
+        expected = self._expected(a.item)
+        return expected if expected is not None else self._last_known(a.item)
+
+    def _expected(self, name: str) -> np.ndarray | None:
+        """Where an item was expected to stand [m] (`track`), None when not given."""
+        expected = dict(self.params["track"]).get(name)
+        return None if expected is None else np.asarray(expected, dtype=float)
 
     def _not_standing(self, a: ReachGrasp, position: np.ndarray, stage: str, first: bool = True) -> None:
         """Count a tracked pose of the item to grasp that is not standing on its support (log the

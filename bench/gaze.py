@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from domain.execution import ITEMS, side_grasp, translated  # noqa: E402
-from domain.execution.gaze import gaze_at, off_centre_rad  # noqa: E402
+from domain.execution.gaze import gaze_at, gazes_along, off_centre_rad  # noqa: E402
 from domain.robot import talos  # noqa: E402
 from tests.scenario.test_sim_tea_motions import LEGS, PREGRASP_M, STANDOFFS_M, Robot  # noqa: E402
 
@@ -44,14 +44,9 @@ def item_pixels(robot: Robot, item: str) -> int:
 def move(robot: Robot, plan, item: str, gaze: bool) -> None:  # type: ignore[no-untyped-def]
     """The plan's upper body, and with `gaze` the head centring the item at each waypoint."""
     if gaze:
-        q = robot.q()
-        target = np.array(robot.world.truth().objects[item].position)
-        heads = []
-        for row in np.asarray(plan.positions):
-            for name, value in zip(plan.joints, row, strict=True):
-                q[robot.model.q_index(name)] = value
-            heads.append(gaze_at(robot.model, q, target))
-        robot.walker.move_joints(list(talos.HEAD_JOINTS), np.array(heads), times=np.asarray(plan.times_s))
+        heads = gazes_along(robot.model, robot.q(), plan.joints, plan.positions,
+                            np.array(robot.world.truth().objects[item].position))
+        robot.walker.move_joints(list(talos.HEAD_JOINTS), heads, times=np.asarray(plan.times_s))
     keep = [i for i, n in enumerate(plan.joints) if n not in LEGS and n not in talos.HEAD_JOINTS]  # as the executor sends it
     robot.walker.move_joints([plan.joints[i] for i in keep], np.asarray(plan.positions)[:, keep], times=np.asarray(plan.times_s))
     robot.world.run(float(plan.times_s[-1]) + 0.3)

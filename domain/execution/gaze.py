@@ -64,6 +64,20 @@ def gaze_at(robot: RobotModel, q: np.ndarray, target: np.ndarray, camera_frame: 
     return head
 
 
+def gazes_along(robot: RobotModel, q: np.ndarray, names: tuple[str, ...] | list[str], positions: np.ndarray,
+                target: np.ndarray) -> np.ndarray:
+    """The head joints [rad] (K x 2) that centre `target` [m] at each of a motion's K waypoints:
+    `q` with the named joints set to each row of `positions` (K x len(names)) [rad]."""
+    work = np.array(q, dtype=float)
+    rows = np.asarray(positions, dtype=float)
+    out = np.empty((len(rows), 2))
+    for k, row in enumerate(rows):
+        for name, value in zip(names, row, strict=True):
+            work[robot.q_index(name)] = value
+        out[k] = gaze_at(robot, work, target)
+    return out
+
+
 def off_centre_rad(robot: RobotModel, q: np.ndarray, target: np.ndarray, camera_frame: str = CAMERA_FRAME) -> float:
     """The angle [rad] between the camera's optical axis and the direction to `target` [m]."""
     data = robot.model.createData()

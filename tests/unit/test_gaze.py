@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from domain.execution.errors import ExecutionError
-from domain.execution.gaze import gaze_at, off_centre_rad
+from domain.execution.gaze import gaze_at, gazes_along, off_centre_rad
 from domain.robot import talos
 from domain.robot.model import RobotModel, load_talos
 
@@ -65,3 +65,12 @@ def test_a_bent_torso_looking_ahead_loses_the_cup_and_the_gaze_finds_it() -> Non
 def test_a_gaze_target_must_be_a_point() -> None:
     with pytest.raises(ExecutionError, match="gaze target"):
         gaze_at(robot(), standing(), np.array([np.nan, 0.0, 1.0]))
+
+
+def test_a_motion_gets_the_gaze_of_each_of_its_waypoints() -> None:
+    r, cup = robot(), np.array([0.5, -0.22, 0.765])
+    names = talos.TORSO_JOINTS
+    rows = np.array([[0.0, 0.0], [-0.8, 0.733]])
+    heads = gazes_along(r, standing(), names, rows, cup)
+    for row, head in zip(rows, heads, strict=True):
+        assert np.allclose(head, gaze_at(r, standing(*row), cup), atol=1e-9)
