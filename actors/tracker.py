@@ -137,7 +137,7 @@ class TrackerActor(Actor):
                 stamp=cloud.stamp, name=track.name, frame="world",
                 pose=Pose(np.asarray(pose[:3]), Rotation.from_euler("xyz", pose[3:]).as_quat()),
                 covariance=covariance, state=estimate.state.value, particles=int(estimate.particles),
-                compute_time_s=float(estimate.compute_time)))
+                compute_time_s=float(estimate.compute_time), support=float(estimate.support)))
             self.counters[f"frames_{estimate.state.value}"] += 1
 
 

@@ -40,6 +40,7 @@ from domain.messages import (
     DisturbanceAck,
     Goal,
     JointState,
+    ObjectPose,
     PoseStamped,
     SimTruth,
     StatusRequest,
@@ -182,17 +183,31 @@ async def trace_truth(router: Bus, path: Path, period_s: float = 0.5) -> None:
     object per line to `path` (kept with the actors' logs: what a failed run's logs cannot say)."""
     truths = router.subscribe("sim/truth/world", latest_only=True)
     odometry = router.subscribe("state/odometry", latest_only=True)
-    with path.open("a") as out:
-        while True:
-            truth = (await truths.get()).decode(SimTruth)
-            odom = (await odometry.get()).decode(PoseStamped)
-            out.write(json.dumps({"t": round(truth.stamp.robot_time_s, 2),
-                                  "base": np.round(truth.base.position, 4).tolist(),
-                                  "odometry": np.round(odom.pose.position, 4).tolist(),
-                                  **{name: np.round(p.position, 4).tolist() for name, p in truth.objects.items()},
-                                  "contacts": [c for c in truth.contacts if any(n in c for n in truth.objects)]}) + "\n")
-            out.flush()
-            await asyncio.sleep(period_s)
+    tracked: dict[str, ObjectPose] = {}
+
+    async def follow_tracks() -> None:
+        async for sample in router.subscribe("percept/object/*", capacity=64):
+            pose = sample.decode(ObjectPose)
+            tracked[pose.name] = pose
+
+    follower = asyncio.ensure_future(follow_tracks())
+    try:
+        with path.open("a") as out:
+            while True:
+                truth = (await truths.get()).decode(SimTruth)
+                odom = (await odometry.get()).decode(PoseStamped)
+                out.write(json.dumps({
+                    "t": round(truth.stamp.robot_time_s, 2),
+                    "base": np.round(truth.base.position, 4).tolist(),
+                    "odometry": np.round(odom.pose.position, 4).tolist(),
+                    **{name: np.round(p.position, 4).tolist() for name, p in truth.objects.items()},
+                    "tracked": {name: [*np.round(p.pose.position, 4).tolist(), p.state, round(p.support, 3)]
+                                for name, p in tracked.items()},
+                    "contacts": [c for c in truth.contacts if any(n in c for n in truth.objects)]}) + "\n")
+                out.flush()
+                await asyncio.sleep(period_s)
+    finally:
+        follower.cancel()
 
 
 async def run_task(router: Bus, statuses: Subscription, commands: Subscription, actions: Subscription,

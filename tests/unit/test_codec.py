@@ -14,6 +14,7 @@ from hypothesis.extra import numpy as hnp
 
 from bus.codec import ALLOWED_DTYPES, decode, encode
 from bus.errors import CodecError
+from domain.errors import InvalidValue
 from domain.messages import (
     MESSAGE_TYPES,
     ActionCommand,
@@ -186,7 +187,8 @@ STRATEGIES.update({
     SimTruth: st.builds(SimTruth, stamp=stamps, base=poses, objects=st.dictionaries(names, poses, max_size=3),
                         contacts=st.lists(names, max_size=3).map(tuple)),
     ObjectPose: st.builds(ObjectPose, stamp=stamps, name=names, frame=names, pose=poses, covariance=mat(6, 6),
-                          state=st.sampled_from(TRACK_STATES), particles=st.integers(0, 5000), compute_time_s=finite),
+                          state=st.sampled_from(TRACK_STATES), particles=st.integers(0, 5000), compute_time_s=finite,
+                          support=st.floats(0.0, 1.0)),
     TrackRequest: st.builds(TrackRequest, stamp=stamps, name=names, start=st.booleans(),
                             options=st.dictionaries(names, json_values, max_size=3)),
     FootstepPlanRequest: st.builds(FootstepPlanRequest, stamp=stamps, start_left=vec(3), start_right=vec(3), goal=vec(3),
@@ -348,3 +350,8 @@ def test_unregistered_objects_cannot_be_encoded() -> None:
 
     with pytest.raises(CodecError, match="not a registered message type"):
         encode(NotAMessage(1))
+
+
+def test_a_track_support_outside_zero_to_one_is_refused() -> None:
+    with pytest.raises(InvalidValue, match=r"ObjectPose.support must be within \[0, 1\], got 1.5"):
+        ObjectPose(Stamp(0, 0), "cup", "world", Pose(np.zeros(3)), np.eye(6), "tracking", support=1.5)
