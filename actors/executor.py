@@ -893,6 +893,13 @@ class ExecutorActor(Actor):
         self.holding[a.item] = side
         plan = await self._plan(side, "reach", lifted(self._tool(side), float(self.params["settle_lift_m"])), clock)
         await self._move(plan, f"settle-{a.item}", clock)
+        closure = self._closure(side)
+        if closure >= float(self.params["empty_closure"]):  # the item slipped out in the lift (make demo, once)
+            self.holding.pop(a.item, None)
+            await self._grip(side, False, clock)
+            await self._withdraw(side, clock)
+            raise ActionFailed(f"{a.item} slipped out of the {side} gripper in the settle lift (closure {closure:.2f}; "
+                               f"hand {miss * 1e3:.0f} mm from the grasp point)")
         return (f"{walked}grasped {a.item} with the {side} hand at {np.round(centre, 3).tolist()} (hand {miss * 1e3:.0f} mm "
                 f"from the grasp point) after {replans} re-plans")
 

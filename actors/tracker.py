@@ -5,8 +5,10 @@ covariance, state (tracking, stable, lost) and compute time on percept/object/<n
 
 A start request may give the initial pose (x, y, z, roll, pitch, yaw) in options["initial"];
 otherwise the first view gives it: the horizontal supporting plane is segmented, and the cluster
-on it nearest to options["near"] (or the largest) is the object. The reference is the object's
-geometry from OBJECT_MODELS (or, for another name, the first view's cluster itself).
+on it nearest to options["near"] (or the largest) is the object, leaving out clusters within
+`taken_within_m` of another track's object and, for a modelled object, clusters whose top is not
+within `model_height_range` times the model's height. The reference is the object's geometry
+from OBJECT_MODELS (or, for another name, the first view's cluster itself).
 """
 
 from __future__ import annotations
@@ -44,12 +46,17 @@ class Track:
     name: str
     options: dict[str, Any]
     tracker: ObjectTracker | None = None
+    position: np.ndarray | None = None
+    """The latest confident estimate's position [m] (world), None before one or while lost."""
+    failures: int = 0
+    """Clouds in a row the track could not use (logged at the first and every 50th)."""
 
 
 class TrackerActor(Actor):
     """Serves TrackRequest → CommandAck; publishes ObjectPose per object and cloud."""
 
-    DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {"seed": 0, "tracker": {}, "support_area_m2": 0.66}
+    DEFAULT_PARAMS: ClassVar[dict[str, Any]] = {"seed": 0, "tracker": {}, "support_area_m2": 0.66,
+                                                "taken_within_m": 0.05, "model_height_range": [0.4, 1.5]}
 
     async def setup(self) -> None:
         self.tracker_params = TrackerParams().with_changes(**dict(self.params["tracker"]))
@@ -109,10 +116,18 @@ class TrackerActor(Actor):
                              frame="world", initial_spread=np.array([0.015, 0.015, 0.015, 0.05, 0.05, 0.05]))
 
     def _first_view(self, track: Track, xyz: np.ndarray, rgb: np.ndarray) -> None:
+        """The track's object from a view: the cluster on the support nearest options["near"],
+        not one another track holds and, for a modelled object, as tall as the model says."""
         top = choose_plane(segment_planes(xyz), PlaneQuery(direction=(0, 0, 1), area=float(self.params["support_area_m2"])))
         near = track.options.get("near")
+        taken = [t.position for t in self.tracks.values() if t is not track and t.position is not None]
+        height = None
+        if track.name in OBJECT_MODELS:
+            lo, hi = self.params["model_height_range"]
+            height = (2 * OBJECT_MODELS[track.name][1] * float(lo), 2 * OBJECT_MODELS[track.name][1] * float(hi))
         reference, pose0 = reference_from_first_view(xyz, rgb, top, near=None if near is None else np.asarray(near),
-                                                     name=track.name)
+                                                     name=track.name, taken=taken,
+                                                     taken_within_m=float(self.params["taken_within_m"]), height_m=height)
         track.tracker = self._make(track.name, reference, pose0)
 
     async def _on_cloud(self, cloud: PointCloud) -> None:
@@ -127,10 +142,14 @@ class TrackerActor(Actor):
                                                    cloud.origin)  # the camera: hidden faces left out
             except DomainError as exc:
                 self.counters["track_errors"] += 1
-                self.log.warning("track_failed", object=track.name, error=str(exc))
+                track.failures += 1
+                if track.failures % 50 == 1:
+                    self.log.warning("track_failed", object=track.name, error=str(exc), in_a_row=track.failures)
                 continue
+            track.failures = 0
             if self.tracks.get(track.name) is not track:
                 continue  # stopped meanwhile
+            track.position = None if estimate.state.value == "lost" else np.asarray(estimate.pose[:3], dtype=float)
             pose = estimate.pose
             covariance = np.where(np.isfinite(estimate.covariance), estimate.covariance, 1e6)
             self.bus.put(K.OBJECT_POSE.format(name=track.name), ObjectPose(

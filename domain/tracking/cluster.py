@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse import coo_matrix
@@ -48,18 +50,46 @@ def reference_from_first_view(
     plane: PlanePatch,
     near: NDArray[np.floating] | None = None,
     name: str = "object",
+    taken: Sequence[NDArray[np.floating]] = (),
+    taken_within_m: float = 0.05,
+    height_m: tuple[float, float] | None = None,
     **cluster_args: float,
 ) -> tuple[ReferenceModel, NDArray[np.float64]]:
     """Reference model and initial pose from the cluster on `plane` nearest to `near` (else the
-    largest); the object frame is at the cluster centroid with the cloud's axes."""
+    largest); the object frame is at the cluster centroid with the cloud's axes.
+
+    A cluster whose centroid lies within `taken_within_m` [m] (horizontally) of a `taken` position
+    [m] (another track's object) is not this object, nor one whose top stands outside `height_m`
+    (lo, hi) [m] above the plane (the object's model says how tall it is): with the cup gone, the
+    cluster nearest where it stood was the bottle. SegmentationError names what was left out.
+    """
     clusters = clusters_on_plane(xyz, plane, **cluster_args)  # type: ignore[arg-type]
     if not clusters:
         raise SegmentationError(f"no cluster on the plane for {name!r}")
     pts = np.asarray(xyz, dtype=np.float64)
+    others = [np.asarray(t, dtype=np.float64)[:2] for t in taken]
+    left_out: list[str] = []
+
+    def eligible(c: NDArray[np.int64]) -> bool:
+        centre = pts[c].mean(axis=0)
+        if any(float(np.linalg.norm(centre[:2] - o)) <= taken_within_m for o in others):
+            left_out.append(f"one at {np.round(centre, 3).tolist()} another track holds")
+            return False
+        if height_m is not None:
+            top = float(plane.to_plane(pts[c])[:, 2].max())
+            if not height_m[0] <= top <= height_m[1]:
+                left_out.append(f"one at {np.round(centre, 3).tolist()} {top:.3f} m tall (not {height_m[0]:.3f}-"
+                                f"{height_m[1]:.3f})")
+                return False
+        return True
+
+    candidates = [c for c in clusters if eligible(c)]
+    if not candidates:
+        raise SegmentationError(f"no cluster on the plane is {name!r}: {'; '.join(left_out)}")
     if near is not None:
         near = np.asarray(near, float)
-        best = min(clusters, key=lambda c: float(np.linalg.norm(pts[c].mean(axis=0) - near)))
+        best = min(candidates, key=lambda c: float(np.linalg.norm(pts[c].mean(axis=0) - near)))
     else:
-        best = clusters[0]
+        best = candidates[0]
     col = as_unit_rgb(rgb, len(pts), "cloud colours")
     return reference_from_cloud(pts[best], col[best], name)

@@ -49,7 +49,10 @@ class TrackerParams:
         min_support: fraction of reference points with a sensor point within thr_e at the estimate
             below which a frame counts as unsupported.
         lost_frames: consecutive unsupported frames before the track is Lost.
-        lost_noise_scale: factor on the motion noise while Lost (to search wider).
+        lost_noise_scale: factor on the angle noise while Lost (to search wider).
+        lost_search_m: while Lost, the particles are drawn anew each frame around the last
+            confident pose with this spread [m] (they do not random-walk: a bottle's track, lost
+            while the bottle was out of the camera's view, wandered 50 cm to a table leg).
         min_reference_points: fewest reference points (after downsampling) accepted.
     """
 
@@ -85,6 +88,7 @@ class TrackerParams:
     min_support: float = 0.15
     lost_frames: int = 5
     lost_noise_scale: float = 3.0
+    lost_search_m: float = 0.03
     min_reference_points: int = 10
 
     def __post_init__(self) -> None:
@@ -112,7 +116,7 @@ class TrackerParams:
         ):
             if getattr(self, name) <= 0.0:
                 raise InvalidTrackerParams(f"{name} must be > 0, got {getattr(self, name)}")
-        for name in ("d_voxel", "beta", "noise_position", "noise_angle", "roi_margin"):
+        for name in ("d_voxel", "beta", "noise_position", "noise_angle", "roi_margin", "lost_search_m"):
             if getattr(self, name) < 0.0:
                 raise InvalidTrackerParams(f"{name} must be >= 0, got {getattr(self, name)}")
         if not 0.0 < self.kld_delta < 1.0:

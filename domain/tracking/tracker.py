@@ -237,15 +237,18 @@ class ObjectTracker:
         p = self._params
         rng = self._rng
         # resample (i.i.d. order, so any prefix is a valid sample) and predict, eq. 5.19-5.20
-        idx = rng.permutation(resample(self._weights, p.max_particles, rng))
-        scale = 1.0
-        if self._state is TrackState.LOST:
-            scale = p.lost_noise_scale
-        elif self._wake > 0:
-            scale = p.wake_noise_scale
-            self._wake -= 1
-        sigma = np.r_[np.full(3, p.noise_position), np.full(3, p.noise_angle)] * scale
-        cand = predict(self._particles[idx], self._velocity * dt, p.static_ratio, sigma, rng)
+        if self._state is TrackState.LOST:  # search where it was lost, afresh each frame
+            sigma = np.r_[np.full(3, p.lost_search_m), np.full(3, p.noise_angle * p.lost_noise_scale)]
+            cand = self._last_good + rng.standard_normal((p.max_particles, 6)) * sigma
+            cand[:, 3:] = wrap_angle(cand[:, 3:])
+        else:
+            idx = rng.permutation(resample(self._weights, p.max_particles, rng))
+            scale = 1.0
+            if self._wake > 0:
+                scale = p.wake_noise_scale
+                self._wake -= 1
+            sigma = np.r_[np.full(3, p.noise_position), np.full(3, p.noise_angle)] * scale
+            cand = predict(self._particles[idx], self._velocity * dt, p.static_ratio, sigma, rng)
         if p.kld:
             bins = np.r_[np.full(3, p.kld_bin_position), np.full(3, p.kld_bin_angle)]
             n = kld_count(cand, bins, p.kld_epsilon, p.kld_delta, p.min_particles)

@@ -33,6 +33,7 @@ import pytest
 
 from bus.session import Bus, Subscription, wall_stamp
 from deploy.supervisor import STATUS_SERVICE
+from domain.execution.actions import ARM_SIDES
 from domain.messages import (
     ActionCommand,
     ActionStatus,
@@ -48,6 +49,7 @@ from domain.messages import (
     SymbolState,
     TaskStatus,
 )
+from domain.robot import talos
 from tests.integration.conftest import ActorProcesses, client_bus, wait_alive
 
 REPO = Path(__file__).resolve().parents[2]
@@ -210,6 +212,21 @@ async def trace_truth(router: Bus, path: Path, period_s: float = 0.5) -> None:
         follower.cancel()
 
 
+async def arm_moving(router: Bus, side: str, above_rad_s: float = 0.1, within_s: float = 30.0) -> None:
+    """Wait until a joint of the `side` arm turns faster than `above_rad_s` [rad/s]."""
+    joints = router.subscribe("sensor/joint_state", latest_only=True)
+    try:
+        async with asyncio.timeout(within_s):
+            while True:
+                state = (await joints.get()).decode(JointState)
+                speeds = [abs(float(v)) for n, v in zip(state.names, state.velocity, strict=True)
+                          if n in talos.ARM_JOINTS[side]]
+                if speeds and max(speeds) > above_rad_s:
+                    return
+    finally:
+        joints.close()
+
+
 async def run_task(router: Bus, statuses: Subscription, commands: Subscription, actions: Subscription,
                    on_action=None, trace: Path | None = None,  # type: ignore[no-untyped-def]
                    ) -> tuple[TaskStatus, list[str], list[ActionStatus], list[TaskStatus]]:
@@ -297,7 +314,10 @@ async def test_bottle_slid_during_reach_is_followed_without_replanning(router: B
 
     async def slide_bottle(cmd: ActionCommand) -> None:
         if cmd.name == "reach_grasp" and "plastic_bottle" in cmd.args and not slid:
-            await asyncio.sleep(0.8)  # the arm is on its way
+            # the arm on its way: the head turns to the bottle first (~0.9 s), and a slide done
+            # before the reach began was taken up at its start, with nothing left to follow
+            await arm_moving(router, ARM_SIDES[cmd.args[0]])
+            await asyncio.sleep(0.3)
             for _ in range(5):  # a person slides the bottle 10 cm toward the robot's centre, 2 cm at a time
                 await router.request("rpc/sim/disturb", Disturbance(
                     stamp=wall_stamp(), kind="slide", args={"object": "plastic_bottle", "dx": 0.0, "dy": -0.02}),

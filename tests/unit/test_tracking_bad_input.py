@@ -126,6 +126,34 @@ def test_object_removed_goes_lost_and_returns_when_it_is_back(scene: dict) -> No
     assert np.linalg.norm(e.pose[:3] - scene["pose"][:3]) < 0.02
 
 
+def test_a_lost_track_searches_where_it_was_lost_not_where_its_particles_wander() -> None:
+    rng = np.random.default_rng(5)
+    here, there = _pose(0.0, 0.0, 0.85), _pose(0.0, 0.25, 0.85)
+    frames = {name: [render(HEAD_CAMERA, [(ROOM, np.eye(4)), (TABLE, np.eye(4))] + extra, rng)[:2] for _ in range(8)]
+              for name, extra in (("here", [(BOTTLE.shapes, here)]), ("there", [(BOTTLE.shapes, there)]),
+                                  ("none", []))}
+    tr = tracker(np.r_[0.0, 0.0, 0.85, 0, 0, 0], lost_frames=3)
+    t = 0.0
+
+    def run(name: str, times: int = 1) -> list:  # type: ignore[type-arg]
+        nonlocal t
+        out = []
+        for _ in range(times):
+            for xyz, rgb in frames[name]:
+                out.append(tr.update(xyz, rgb, t))
+                t += 1 / 30
+        return out
+
+    assert run("here")[-1].confident
+    assert run("none")[-1].state is TrackState.LOST
+    away = run("there", times=3)  # the bottle back 25 cm aside: not where it was lost
+    assert all(e.state is TrackState.LOST for e in away)
+    assert np.allclose(away[-1].pose, away[0].pose)  # the last confident pose, where it was lost
+    back = run("here")  # back where it was lost: found again
+    assert back[-1].state is not TrackState.LOST
+    assert np.linalg.norm(back[-1].pose[:3] - np.r_[0.0, 0.0, 0.85]) < 0.02
+
+
 def test_set_params_takes_effect_and_rejects_tiny_references(scene: dict) -> None:
     tr = tracker(scene["pose"], kld=False, max_particles=100, min_particles=50, change_detection=False)
     xyz, rgb = scene["with"][0]

@@ -127,3 +127,39 @@ def test_tracker_starts_from_plane_particles(first_view) -> None:
     for f in seq.frames[:25]:
         e = tr.update(f.xyz, f.rgb, f.stamp)
     assert np.linalg.norm(e.pose[:3] - f.truth_pose[:3]) < 0.01
+
+
+def two_items_on_a_table(cup_xy: tuple[float, float], bottle_xy: tuple[float, float]) -> np.ndarray:
+    """Points of a cup (r 3 cm, 9 cm tall) and a bottle (r 3 cm, 20 cm tall) standing on the
+    0.5 m square `square(z=0.75)`: their camera-facing half-cylinders, every 5 mm."""
+    out = []
+    for (x, y), height in ((cup_xy, 0.09), (bottle_xy, 0.20)):
+        a, z = np.meshgrid(np.linspace(math.pi / 2, 3 * math.pi / 2, 20), np.arange(0.005, height, 0.005))
+        out.append(np.c_[x + 0.03 * np.cos(a).ravel(), y + 0.03 * np.sin(a).ravel(), 0.75 + z.ravel()])
+    return np.vstack(out)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.floats(-0.3, 0.3), st.floats(0.15, 0.3))
+def test_a_first_view_leaves_out_the_cluster_another_track_holds(x: float, gap: float) -> None:
+    cup, bottle = (x, -gap / 2), (x, gap / 2)
+    xyz = two_items_on_a_table(cup, bottle)
+    rgb = np.full_like(xyz, 0.5)
+    near_the_bottle = np.r_[bottle[0], bottle[1], 0.8]
+    _, pose = reference_from_first_view(xyz, rgb, square(z=0.75), near=near_the_bottle)
+    assert np.linalg.norm(pose[:2] - bottle) < 0.04  # nearest to where it was asked for
+    _, pose = reference_from_first_view(xyz, rgb, square(z=0.75), near=near_the_bottle, name="cup",
+                                        taken=[np.r_[bottle, 0.85]])
+    assert np.linalg.norm(pose[:2] - cup) < 0.04  # the bottle's cluster is the bottle track's
+
+
+def test_a_first_view_leaves_out_clusters_not_as_tall_as_the_model() -> None:
+    xyz = two_items_on_a_table((0.0, -0.1), (0.0, 0.1))
+    rgb = np.full_like(xyz, 0.5)
+    _, pose = reference_from_first_view(xyz, rgb, square(z=0.75), near=np.r_[0.0, 0.1, 0.8], name="cup",
+                                        height_m=(0.036, 0.135))
+    assert np.linalg.norm(pose[:2] - (0.0, -0.1)) < 0.04  # the 20 cm bottle is not a 9 cm cup
+    with pytest.raises(SegmentationError, match=r"no cluster on the plane is 'cup': one at .* 0.19\d m tall "
+                                                r"\(not 0.036-0.135\); one at .* another track holds"):
+        reference_from_first_view(xyz, rgb, square(z=0.75), name="cup", taken=[np.r_[0.0, -0.1, 0.8]],
+                                  height_m=(0.036, 0.135))
