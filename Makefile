@@ -33,7 +33,7 @@ integration: $(STAMP)
 	$(VENV)/bin/python -m pytest -q tests/integration
 
 e2e: $(STAMP)
-	HYOKA_TEA_E2E=1 $(VENV)/bin/python -m pytest -q tests/integration/test_tea_task.py tests/integration/test_executor_actor.py -s
+	$(VENV)/bin/python -m pytest -q tests/integration/test_tea_task.py tests/integration/test_executor_actor.py -s
 
 bench: $(STAMP)
 	$(VENV)/bin/python bench/bus.py

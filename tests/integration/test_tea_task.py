@@ -65,13 +65,7 @@ the cup first is an equivalent plan."""
 TASK_TIMEOUT_S = 150.0
 
 pytestmark = [pytest.mark.slow]
-completes = pytest.mark.skipif(
-    not os.environ.get("HYOKA_TEA_E2E"),
-    reason="the tea task completes in most runs but not in all (session 8: 98 of 103 make e2e runs, and 2 of 3 "
-           "clean-clone make test runs with them; a track drifting while its item is out of the head camera's "
-           "view still fails a run now and then; docs/executor.md, 'State'); `make e2e` runs these (HYOKA_TEA_E2E=1)",
-)
-"""The tests that need the whole task to complete; the bad-goal test runs always."""
+
 
 async def disturb(router: Bus, kind: str, **args: object) -> DisturbanceAck:
     """A disturbance through the sim's bus service, as a person causes it."""
@@ -281,7 +275,6 @@ def timeline(reports: list[ActionStatus]) -> list[dict]:
              "M_s": round(r.t_planning_s, 2), "E_s": round(r.t_execution_s, 2), "detail": r.detail} for r in done]
 
 
-@completes
 async def test_tea_task_walks_to_the_table_and_pours_with_the_thesis_plan(router: Bus, actors: ActorProcesses) -> None:
     subs = {k: router.subscribe(key, capacity=1024) for k, key in
             (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
@@ -303,7 +296,6 @@ async def test_tea_task_walks_to_the_table_and_pours_with_the_thesis_plan(router
     assert abs(walked[0] - (AT_TABLE[0] - start[0])) < 0.1 and abs(walked[1]) < 0.1, f"walked {walked} from {start}"
 
 
-@completes
 async def test_bottle_slid_during_reach_is_followed_without_replanning(router: Bus, actors: ActorProcesses) -> None:
     subs = {k: router.subscribe(key, capacity=1024) for k, key in
             (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
@@ -337,7 +329,6 @@ async def test_bottle_slid_during_reach_is_followed_without_replanning(router: B
     assert "after 0 re-plans" not in grasp.detail, f"the executor did not follow the slid bottle: {grasp.detail}"
 
 
-@completes
 async def test_bottle_lifted_during_reach_stops_the_arm_waits_and_completes_once_it_is_back(
         router: Bus, actors: ActorProcesses) -> None:
     """Thesis Fig. 6.25 / 6.23: a person lifts the bottle 12 cm (at 0.1 m/s) while the left arm
@@ -443,7 +434,6 @@ async def supervisor_status(bus: Bus) -> SupervisorStatus:
     return await bus.request(STATUS_SERVICE, StatusRequest(stamp=wall_stamp()), timeout=2.0, expected=SupervisorStatus)
 
 
-@completes
 async def test_executor_killed_mid_task_is_restarted_and_the_task_completes(endpoint: str, tmp_path: Path) -> None:
     system = tmp_path / "tea.toml"
     system.write_text(supervised_tea_system(endpoint))
