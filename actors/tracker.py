@@ -22,7 +22,7 @@ from scipy.spatial.transform import Rotation
 from actors.base import Actor
 from actors.runner import main_for
 from bus import keys as K
-from bus.session import wall_stamp
+from bus.session import Publisher, wall_stamp
 from domain.errors import DomainError
 from domain.messages import CommandAck, ErrorReply, ObjectPose, PointCloud, Pose, TrackRequest
 from domain.tracking import ObjectTracker, ReferenceModel, TrackerParams, reference_from_shapes
@@ -61,6 +61,7 @@ class TrackerActor(Actor):
     async def setup(self) -> None:
         self.tracker_params = TrackerParams().with_changes(**dict(self.params["tracker"]))
         self.tracks: dict[str, Track] = {}
+        self.pose_publishers: dict[str, Publisher] = {}  # one per object name (counted in the health)
         self.rng = np.random.default_rng(int(self.params["seed"]))
         self.serve(TRACK_SERVICE, TrackRequest, self._request)
         self.subscribe(K.PERCEPT_CLOUD.format(sensor="head_camera"), PointCloud, self._on_cloud, latest_only=True)
@@ -152,7 +153,9 @@ class TrackerActor(Actor):
             track.position = None if estimate.state.value == "lost" else np.asarray(estimate.pose[:3], dtype=float)
             pose = estimate.pose
             covariance = np.where(np.isfinite(estimate.covariance), estimate.covariance, 1e6)
-            self.bus.put(K.OBJECT_POSE.format(name=track.name), ObjectPose(
+            if track.name not in self.pose_publishers:
+                self.pose_publishers[track.name] = self.publisher(K.OBJECT_POSE.format(name=track.name))
+            self.pose_publishers[track.name].put(ObjectPose(
                 stamp=cloud.stamp, name=track.name, frame="world",
                 pose=Pose(np.asarray(pose[:3]), Rotation.from_euler("xyz", pose[3:]).as_quat()),
                 covariance=covariance, state=estimate.state.value, particles=int(estimate.particles),
