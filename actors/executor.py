@@ -885,8 +885,7 @@ class ExecutorActor(Actor):
         await self._grip(side, True, clock)
         closure = self._closure(side)
         if closure >= float(self.params["empty_closure"]):
-            await self._grip(side, False, clock)
-            await self._withdraw(side, clock)  # the open hand out of where the item was, before the retry
+            await self._let_go(side, clock)
             raise ActionFailed(f"the {side} gripper closed on nothing (closure {closure:.2f}; hand {miss * 1e3:.0f} mm "
                                f"from the grasp point): {a.item} was not between the fingers")
         self._remember_hold(a.item, side, centre)  # the hand now hides much of the item from the camera
@@ -896,8 +895,7 @@ class ExecutorActor(Actor):
         closure = self._closure(side)
         if closure >= float(self.params["empty_closure"]):  # the item slipped out in the lift (make demo, once)
             self.holding.pop(a.item, None)
-            await self._grip(side, False, clock)
-            await self._withdraw(side, clock)
+            await self._let_go(side, clock)
             raise ActionFailed(f"{a.item} slipped out of the {side} gripper in the settle lift (closure {closure:.2f}; "
                                f"hand {miss * 1e3:.0f} mm from the grasp point)")
         return (f"{walked}grasped {a.item} with the {side} hand at {np.round(centre, 3).tolist()} (hand {miss * 1e3:.0f} mm "
@@ -935,6 +933,12 @@ class ExecutorActor(Actor):
         self.holding.pop(a.item, None)
         await self._withdraw(side, clock)
         return f"released {a.item}"
+
+    async def _let_go(self, side: str, clock: PmeClock) -> None:
+        """A grasp that holds nothing: open the gripper and take the open hand out of where the
+        item was, before the retry."""
+        await self._grip(side, False, clock)
+        await self._withdraw(side, clock)
 
     async def _withdraw(self, side: str, clock: PmeClock) -> None:
         """The hand `withdraw_m` straight back along its approach (tool +z points back along it)."""

@@ -124,8 +124,8 @@ class TrackerActor(Actor):
         taken = [t.position for t in self.tracks.values() if t is not track and t.position is not None]
         height = None
         if track.name in OBJECT_MODELS:
-            lo, hi = self.params["model_height_range"]
-            height = (2 * OBJECT_MODELS[track.name][1] * float(lo), 2 * OBJECT_MODELS[track.name][1] * float(hi))
+            tall, (lo, hi) = 2 * OBJECT_MODELS[track.name][1], self.params["model_height_range"]
+            height = (tall * float(lo), tall * float(hi))
         reference, pose0 = reference_from_first_view(xyz, rgb, top, near=None if near is None else np.asarray(near),
                                                      name=track.name, taken=taken,
                                                      taken_within_m=float(self.params["taken_within_m"]), height_m=height)
@@ -150,7 +150,7 @@ class TrackerActor(Actor):
             track.failures = 0
             if self.tracks.get(track.name) is not track:
                 continue  # stopped meanwhile
-            track.position = None if estimate.state.value == "lost" else np.asarray(estimate.pose[:3], dtype=float)
+            track.position = np.asarray(estimate.pose[:3], dtype=float) if estimate.confident else None
             pose = estimate.pose
             covariance = np.where(np.isfinite(estimate.covariance), estimate.covariance, 1e6)
             if track.name not in self.pose_publishers:

@@ -33,6 +33,16 @@ from domain.tracking.voxel import voxel_downsample
 _LOST_COV = np.diag(np.full(6, np.inf))
 
 
+def particles_around(
+    pose: NDArray[np.floating], spread: NDArray[np.floating], n: int, rng: np.random.Generator
+) -> NDArray[np.float64]:
+    """`n` particles (n, 6) drawn normally around `pose` (x, y, z [m], roll, pitch, yaw [rad]) with
+    per-axis standard deviations `spread`, angles wrapped."""
+    parts = np.asarray(pose, dtype=np.float64) + rng.standard_normal((n, 6)) * np.asarray(spread, dtype=np.float64)
+    parts[:, 3:] = wrap_angle(parts[:, 3:])
+    return parts
+
+
 class ObjectTracker:
     """Particle-filter tracker of one reference model; not thread-safe, call update() from one thread.
 
@@ -71,7 +81,7 @@ class ObjectTracker:
                 if initial_spread is None
                 else np.asarray(initial_spread, dtype=np.float64)
             )
-            parts = init + rng.standard_normal((params.max_particles, 6)) * spread
+            parts = particles_around(init, spread, params.max_particles, rng)
         elif init.ndim == 2 and init.shape[1] == 6 and len(init) >= 1:
             parts = init.copy()
         else:
@@ -236,12 +246,10 @@ class ObjectTracker:
     def _step(self, xyz: NDArray[np.float32], col: NDArray[np.float32], dt: float) -> int:
         p = self._params
         rng = self._rng
-        # resample (i.i.d. order, so any prefix is a valid sample) and predict, eq. 5.19-5.20
         if self._state is TrackState.LOST:  # search where it was lost, afresh each frame
             sigma = np.r_[np.full(3, p.lost_search_m), np.full(3, p.noise_angle * p.lost_noise_scale)]
-            cand = self._last_good + rng.standard_normal((p.max_particles, 6)) * sigma
-            cand[:, 3:] = wrap_angle(cand[:, 3:])
-        else:
+            cand = particles_around(self._last_good, sigma, p.max_particles, rng)
+        else:  # resample (i.i.d. order, so any prefix is a valid sample) and predict, eq. 5.19-5.20
             idx = rng.permutation(resample(self._weights, p.max_particles, rng))
             scale = 1.0
             if self._wake > 0:
