@@ -173,7 +173,8 @@ class SimActor(Actor):
             t = world.truth()
             truth = SimTruth(stamp=wall_stamp(now), base=Pose(np.array(t.base.position), np.array(t.base.orientation)),
                              objects={n: Pose(np.array(p.position), np.array(p.orientation)) for n, p in t.objects.items()},
-                             contacts=tuple(sorted({f"{c.body1}|{c.body2}" for c in t.contacts})))
+                             contacts=tuple(sorted({f"{c.body1}|{c.body2}" for c in t.contacts})),
+                             frames={n: Pose(np.array(p.position), np.array(p.orientation)) for n, p in t.frames.items()})
         return pairs, events, landed, odometry, health, truth
 
     # -- services ----------------------------------------------------------------------------------

@@ -195,9 +195,11 @@ class DisturbanceAck:
 @dataclass(frozen=True)
 class SimTruth:
     """Ground truth of the simulator (sim/truth/**, for tests and benchmarks only): base pose,
-    object poses by name, and the names of body pairs in contact ("a|b")."""
+    object poses by name, the names of body pairs in contact ("a|b"), and the robot's frames by
+    site name (`sole:<side>`, `hand:<side>`, `ft:<limb>`, `imu`, `head_camera`, `laser`)."""
 
     stamp: Stamp
     base: Pose
     objects: dict[str, Pose] = field(default_factory=dict)
     contacts: tuple[str, ...] = ()
+    frames: dict[str, Pose] = field(default_factory=dict)

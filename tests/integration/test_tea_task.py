@@ -195,6 +195,7 @@ async def trace_truth(router: Bus, path: Path, period_s: float = 0.5) -> None:
                 out.write(json.dumps({
                     "t": round(truth.stamp.robot_time_s, 2),
                     "base": np.round(truth.base.position, 4).tolist(),
+                    "feet": np.round(feet_mid(truth), 4).tolist(),
                     "odometry": np.round(odom.pose.position, 4).tolist(),
                     **{name: np.round(p.position, 4).tolist() for name, p in truth.objects.items()},
                     "tracked": {name: [*np.round(p.pose.position, 4).tolist(), p.state, round(p.support, 3)]
@@ -204,6 +205,11 @@ async def trace_truth(router: Bus, path: Path, period_s: float = 0.5) -> None:
                 await asyncio.sleep(period_s)
     finally:
         follower.cancel()
+
+
+def feet_mid(truth: SimTruth) -> np.ndarray:
+    """The true midpoint of the robot's soles [m] (3,): where it stands, whatever its torso does."""
+    return 0.5 * (truth.frames["sole:left"].position + truth.frames["sole:right"].position)
 
 
 async def arm_moving(router: Bus, side: str, above_rad_s: float = 0.1, within_s: float = 30.0) -> None:
@@ -280,7 +286,7 @@ async def test_tea_task_walks_to_the_table_and_pours_with_the_thesis_plan(router
             (("status", "task/status"), ("command", "exec/command"), ("action", "exec/status"))}
     truths = router.subscribe("sim/truth/world", latest_only=True)
     await start_tea(router, actors, walk=True)  # 1 m back: the items are tracked once the robot stands at the table
-    start = (await truths.get()).decode(SimTruth).base.position
+    start = feet_mid((await truths.get()).decode(SimTruth))
     started = time.monotonic()
     final, executed, reports, history = await run_task(router, subs["status"], subs["command"], subs["action"],
                                                        trace=actors.log_dir / "truth.jsonl")
@@ -292,8 +298,10 @@ async def test_tea_task_walks_to_the_table_and_pours_with_the_thesis_plan(router
     assert sum(r.state == "failed" for r in reports) <= 2, timeline(reports)
     truth = (await truths.get()).decode(SimTruth)
     assert truth.objects["cup"].position[2] > 0.7, "the cup is not held above the table at the end"
-    walked = np.asarray(truth.base.position[:2]) - np.asarray(start[:2])
-    assert abs(walked[0] - (AT_TABLE[0] - start[0])) < 0.1 and abs(walked[1]) < 0.1, f"walked {walked} from {start}"
+    # where the feet stand, not the pelvis: balancing the reaching arms, the pelvis settles 3-12 cm
+    # behind the feet (16.5 cm after a long pour in one run), while the feet stay put
+    walked = feet_mid(truth)[:2] - start[:2]
+    assert abs(walked[0] - (AT_TABLE[0] - start[0])) < 0.05 and abs(walked[1]) < 0.05, f"feet walked {walked} from {start}"
 
 
 async def test_bottle_slid_during_reach_is_followed_without_replanning(router: Bus, actors: ActorProcesses) -> None:

@@ -185,7 +185,7 @@ STRATEGIES.update({
     DisturbanceAck: st.builds(DisturbanceAck, stamp=stamps, kind=names, target=names, time_s=finite, until_s=finite,
                               summary=text, args=st.dictionaries(names, json_values, max_size=3)),
     SimTruth: st.builds(SimTruth, stamp=stamps, base=poses, objects=st.dictionaries(names, poses, max_size=3),
-                        contacts=st.lists(names, max_size=3).map(tuple)),
+                        contacts=st.lists(names, max_size=3).map(tuple), frames=st.dictionaries(names, poses, max_size=3)),
     ObjectPose: st.builds(ObjectPose, stamp=stamps, name=names, frame=names, pose=poses, covariance=mat(6, 6),
                           state=st.sampled_from(TRACK_STATES), particles=st.integers(0, 5000), compute_time_s=finite,
                           support=st.floats(0.0, 1.0)),
