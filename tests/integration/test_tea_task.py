@@ -298,8 +298,8 @@ async def test_tea_task_walks_to_the_table_and_pours_with_the_thesis_plan(router
     assert sum(r.state == "failed" for r in reports) <= 2, timeline(reports)
     truth = (await truths.get()).decode(SimTruth)
     assert truth.objects["cup"].position[2] > 0.7, "the cup is not held above the table at the end"
-    # where the feet stand, not the pelvis: balancing the reaching arms, the pelvis settles 3-12 cm
-    # behind the feet (16.5 cm after a long pour in one run), while the feet stay put
+    # where the feet stand, not the pelvis: balancing the reaching arms, the pelvis settles up to
+    # 11 cm behind the stand location (16.5 cm after a long pour in one run), while the feet stay put
     walked = feet_mid(truth)[:2] - start[:2]
     assert abs(walked[0] - (AT_TABLE[0] - start[0])) < 0.05 and abs(walked[1]) < 0.05, f"feet walked {walked} from {start}"
 
